@@ -1,14 +1,57 @@
-// scripts/bench wavefront: wavefront time on free and cluttered grids of 1000^2 and 2000^2 cells.
-#include <chrono>
+// scripts/bench wavefront: wavefront time on free and cluttered grids of 1000^2 and 2000^2 cells,
+// one source in the middle. Best of 5 (CPU time of this single-threaded process, so other load on
+// the machine inflates it little).
+//   best_ms: ComputeWavefront with its defaults (parents and order recorded, fresh buffers), the
+//            figure earlier versions of this benchmark reported;
+//   distance_map_ms: a reused Wavefront, costs and labels only (what the strategies run);
+//   with_parents_ms: a reused Wavefront, parents too (the planner's fallback);
+//   set_grid_ms: Wavefront::setGrid (once per costmap, shared by all waves on it).
+#include <algorithm>
 #include <cstdio>
+#include <ctime>
+#include <fstream>
 #include <random>
+#include <string>
 
 #include "coop_explore/common/wavefront.h"
 
 using namespace coop_explore;
 
+namespace {
+
+double CpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+template <typename F>
+double BestMs(F&& f) {
+  double best = 1e18;
+  for (int rep = 0; rep < 5; ++rep) {
+    const double t0 = CpuMs();
+    f();
+    best = std::min(best, CpuMs() - t0);
+  }
+  return best;
+}
+
+std::string Cpu() {
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpu, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+}  // namespace
+
 int main() {
-  std::printf("{\"benchmark\": \"wavefront\", \"results\": [");
+  double load = -1.0;
+  std::ifstream("/proc/loadavg") >> load;
+  std::printf("{\"benchmark\": \"wavefront\", \"machine\": {\"cpu\": \"%s\", \"load_1min\": %.2f, "
+              "\"timing\": \"best of 5, process CPU time, one core\"}, \"results\": [",
+              Cpu().c_str(), load);
   bool first = true;
   for (int side : {1000, 2000}) {
     for (bool cluttered : {false, true}) {
@@ -20,17 +63,28 @@ int main() {
         for (auto& p : penalty) p = rng() % 10 == 0 ? kBlocked : static_cast<uint16_t>(rng() % 50);
       const int source = g.index(side / 2, side / 2);
       penalty[source] = 0;
-      double best_ms = 1e9;
-      for (int rep = 0; rep < 5; ++rep) {
-        const auto t0 = std::chrono::steady_clock::now();
+      size_t settled = 0;
+      const double best_ms = BestMs([&] {
         const WavefrontResult r = ComputeWavefront(g, penalty, {{source, 0, 0}});
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        if (ms < best_ms) best_ms = ms;
-        if (r.order.empty()) return 1;
-      }
-      std::printf("%s{\"cells\": %d, \"cluttered\": %s, \"best_ms\": %.2f}", first ? "" : ", ",
-                  side * side, cluttered ? "true" : "false", best_ms);
+        settled = r.order.size();
+      });
+      Wavefront wavefront;
+      const double set_grid_ms = BestMs([&] { wavefront.setGrid(g, penalty); });
+      WavefrontResult r;
+      WavefrontOptions lean;
+      lean.record_parents = false;
+      lean.record_order = false;
+      const double distance_ms = BestMs([&] { wavefront.compute({{source, 0, 0}}, lean, &r); });
+      WavefrontOptions parents = lean;
+      parents.record_parents = true;
+      const double parents_ms = BestMs([&] { wavefront.compute({{source, 0, 0}}, parents, &r); });
+      if (settled == 0 || !r.reached(source)) return 1;
+      std::printf("%s{\"cells\": %d, \"cluttered\": %s, \"settled\": %zu, \"best_ms\": %.2f, "
+                  "\"distance_map_ms\": %.2f, \"distance_map_ns_per_settled_cell\": %.1f, "
+                  "\"with_parents_ms\": %.2f, \"set_grid_ms\": %.2f}",
+                  first ? "" : ", ", side * side, cluttered ? "true" : "false", settled, best_ms,
+                  distance_ms, distance_ms * 1e6 / static_cast<double>(settled), parents_ms,
+                  set_grid_ms);
       first = false;
     }
   }

@@ -1,6 +1,7 @@
 #ifndef COOP_EXPLORE_COMMON_WAVEFRONT_H_
 #define COOP_EXPLORE_COMMON_WAVEFRONT_H_
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -12,17 +13,22 @@ namespace coop_explore {
 // The wavefront primitive that serves the planner and every exploration strategy: a multi-source
 // Dijkstra over a grid, 8-connected, with Euclidean step lengths weighted by a per-cell penalty.
 //
-// Costs are integers, so the search is exact (a bucket queue, no float ties) and fast:
+// Costs are integers, so the search is exact (no float ties):
 //   step cost into cell n = round(L * (kPenaltyScale + penalty[n]) / kPenaltyScale),
 //   L = kStraightStep for the 4 axis neighbours, kDiagonalStep for the 4 diagonal ones.
 // With all penalties 0 a cost divided by kStraightStep is the travel distance in cells.
 // Diagonal steps may not cut a blocked corner (both axis neighbours must be passable).
 //
-// Each source carries a label. A cell is settled once, by the source whose wave reaches it first,
-// and waves do not pass through cells settled by another label: with one source per robot this is
-// MultiWave (each cell belongs to the robot closest to it by travel); with one source it is a plain
-// distance map. Sources on one cell: the smaller initial cost wins, then the smaller source index;
-// a cell reached at equal cost by two waves goes to the one that got there first (deterministic).
+// Each source carries a label. A cell's cost is its least cost from any source (initial cost +
+// path cost). A cell belongs to the source, among those reaching it at that least cost, that comes
+// first in the `sources` list; waves do not pass through cells that belong to another source.
+// With one source per robot this is MultiWave (each cell belongs to the robot closest to it by
+// travel, equal travel: the one listed first); with one source it is a plain distance map. Several
+// sources on one cell: the smaller initial cost wins, then the one listed first.
+// The recorded parent of a cell is, among its neighbours that lie on a least-cost path from the
+// cell's source (neighbour cost + step == cell cost, same source), the one of smallest index.
+// All of this is fixed by the inputs alone (no dependence on queue order), so a textbook
+// Dijkstra over (cost, source position) pairs gives the same results.
 constexpr uint16_t kBlocked = std::numeric_limits<uint16_t>::max();
 constexpr uint32_t kUnreached = std::numeric_limits<uint32_t>::max();
 constexpr uint32_t kStraightStep = 1000;
@@ -46,18 +52,27 @@ struct WavefrontSource {
 struct WavefrontOptions {
   // Cells whose cost would exceed this are not settled.
   uint32_t max_cost = kUnreached - 1;
-  // Stop as soon as this cell is settled (-1: settle everything reachable).
+  // Stop once this cell is settled (-1: settle everything reachable).
   int stop_cell = -1;
-  // Remember each cell's predecessor (for ExtractPath); off saves memory and time.
+  // Stop once every one of these cells is settled (cells outside the grid or never reached do not
+  // hold the wave up: it then ends as without them). Empty: no such stop.
+  std::vector<int> settle_cells;
+  // Remember each cell's parent (for ExtractPath); off saves memory and time.
   bool record_parents = true;
+  // Fill WavefrontResult::order; off saves time (a sort per cost bucket).
+  bool record_order = true;
 };
 
+// After an early stop (stop_cell, settle_cells, max_cost) every cell whose cost is at most the
+// cost of the last cell the stop waited for (or max_cost) is settled with its exact cost and
+// label; cells a little beyond may be settled too; all others read kUnreached / -1.
 struct WavefrontResult {
   GridGeometry geometry;
   std::vector<uint32_t> cost;   // kUnreached where no wave arrived
   std::vector<int32_t> label;   // label of the settling source, -1 if unreached
   std::vector<int32_t> parent;  // predecessor cell, -1 at sources (empty if not recorded)
-  std::vector<int> order;       // settled cells in order of increasing cost
+  std::vector<int> order;       // settled cells by increasing cost, equal cost by increasing
+                                // index (empty if not recorded)
 
   bool reached(int cell) const { return cost[static_cast<size_t>(cell)] != kUnreached; }
   // Travel distance in metres along the grid with penalties removed is not stored; this converts
@@ -67,8 +82,64 @@ struct WavefrontResult {
   }
 };
 
-// Runs the wave. `penalty` has one entry per cell of `geometry` (kBlocked = impassable).
-// Precondition (asserted): penalty.size() == geometry.size().
+// A reusable wavefront workspace: setGrid() prepares one penalty grid (a compact copy with the
+// grid border marked, so the inner loop needs no bounds checks), compute() runs waves on it, as
+// many as needed, reusing its buckets and the result's buffers (a decision that runs five waves
+// on a 1.6M-cell map allocates nothing after the first one).
+//
+// The queue is a ring of buckets kStraightStep wide: no step is cheaper than kStraightStep, so
+// every cell in the lowest bucket already has its final cost and labels and parents follow the
+// order-free rules above; ties never depend on the processing order.
+// Not thread-safe (one per thread); copying is disabled (the buffers are large).
+class Wavefront {
+ public:
+  Wavefront();
+  Wavefront(const Wavefront&) = delete;
+  Wavefront& operator=(const Wavefront&) = delete;
+
+  // Prepares `penalty` (one entry per cell of `geometry`, kBlocked = impassable) for compute().
+  // Precondition (asserted): penalty.size() == geometry.size().
+  void setGrid(const GridGeometry& geometry, const std::vector<uint16_t>& penalty);
+  const GridGeometry& geometry() const { return geometry_; }
+
+  // Runs the wave on the grid of the last setGrid() into *result (its vectors are resized and
+  // overwritten, their capacity reused).
+  void compute(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
+               WavefrontResult* result);
+
+ private:
+  struct Entry {
+    uint32_t cost;
+    int32_t cell;
+  };
+  // Sorts one bucket's entries (costs in [base, base + kStraightStep)) by cost, then cell.
+  void sortBucket(uint32_t base, std::vector<Entry>* entries);
+  template <bool kMulti, bool kParents>
+  void run(const WavefrontOptions& options, WavefrontResult* result);
+
+  GridGeometry geometry_;
+  // Per cell: the clamped penalty (0..kMaxPenalty), | kBorderFlag on the grid border, or kBlocked.
+  std::vector<uint16_t> graph_;
+  std::array<uint32_t, 1024> straight_cost_{};
+  std::array<uint32_t, 1024> diagonal_cost_{};
+  std::vector<std::vector<Entry>> ring_;
+  std::vector<Entry> sorted_;     // sortBucket's scratch
+  std::vector<uint32_t> count_;   // sortBucket's scratch
+  std::vector<uint8_t> settle_mark_;  // 1 on settle_cells not yet settled (all 0 between runs)
+  int settle_remaining_ = 0;
+  bool stop_at_once_ = false;
+  // Sources after validation: (initial cost, position in the sources list, cell, label).
+  struct Start {
+    uint32_t cost;
+    int32_t position;
+    int32_t cell;
+    int32_t label;
+  };
+  std::vector<Start> starts_;
+};
+
+// Runs the wave once (a temporary Wavefront). `penalty` has one entry per cell of `geometry`
+// (kBlocked = impassable). Precondition (asserted): penalty.size() == geometry.size().
 WavefrontResult ComputeWavefront(const GridGeometry& geometry, const std::vector<uint16_t>& penalty,
                                  const std::vector<WavefrontSource>& sources,
                                  const WavefrontOptions& options = {});

@@ -170,7 +170,7 @@ ExplorationStep ExplorationLoop::decideNow(double now_s, const Pose2D& pose,
   const std::vector<BlacklistedPoint> active = blacklist(now_s);
   const StrategyInput input =
       BuildStrategyInput(costmap, options_.robot_id, pose, fresh_team, now_s, strategy_->needs(),
-                         options_.input, active);
+                         options_.input, active, &workspace_);
   StrategyDecision decision = strategy_->decide(input);
   last_decision_s_ = now_s;
   decide_now_ = false;

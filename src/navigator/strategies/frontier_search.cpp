@@ -40,8 +40,21 @@ std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResul
   // 0: not a frontier cell, 1: frontier cell not yet grouped, 2: grouped.
   std::vector<uint8_t> mark(static_cast<size_t>(g.size()), 0);
   std::vector<int> candidates;
-  for (const int cell : from_robot.order)
-    if (IsFrontierCell(costmap, cell, options.map_border_is_frontier)) {
+  // Every reached cell, by index (the grouping below does not depend on the order; `order` need
+  // not have been recorded). Interior cells are tested inline, border cells by IsFrontierCell.
+  const int width = g.width, height = g.height;
+  const int8_t* const occupancy = costmap.occupancy.data();
+  for (int cy = 0; cy < height; ++cy)
+    for (int cx = 0; cx < width; ++cx) {
+      const int cell = cy * width + cx;
+      if (from_robot.cost[static_cast<size_t>(cell)] == kUnreached || occupancy[cell] != kFree)
+        continue;
+      const bool frontier =
+          cx > 0 && cy > 0 && cx < width - 1 && cy < height - 1
+              ? occupancy[cell - 1] == kUnknown || occupancy[cell + 1] == kUnknown ||
+                    occupancy[cell - width] == kUnknown || occupancy[cell + width] == kUnknown
+              : IsFrontierCell(costmap, cell, options.map_border_is_frontier);
+      if (!frontier) continue;
       mark[static_cast<size_t>(cell)] = 1;
       candidates.push_back(cell);
     }
@@ -57,7 +70,7 @@ std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResul
 
   std::vector<Frontier> frontiers;
   std::vector<int> stack;
-  // `order` is by increasing cost, so each group starts from its cheapest cell.
+  // Each group is the connected set of its seed; its cells are sorted by cost below.
   for (const int seed : candidates) {
     if (mark[static_cast<size_t>(seed)] != 1) continue;
     Frontier f;

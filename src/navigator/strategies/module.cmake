@@ -22,6 +22,7 @@ coop_add_unit_test(test_strategies
     test/unit/navigator/strategies/strategy_conformance_test.cpp
     test/unit/navigator/strategies/exploration_config_test.cpp
     test/unit/navigator/strategies/strategy_input_test.cpp
+    test/unit/navigator/strategies/early_stop_test.cpp
   LIBS coop_strategies yaml-cpp)
 
 coop_add_bench(strategies SOURCES test/bench/strategies_bench.cpp

@@ -6,12 +6,15 @@
 namespace coop_explore {
 namespace {
 
-WavefrontResult WaveFrom(const Costmap& costmap, int cell, int label,
-                         uint32_t max_cost = kUnreached - 1) {
+// A wave on the grid prepared in `wavefront` into *result: costs and labels only.
+void Wave(Wavefront* wavefront, const std::vector<WavefrontSource>& sources,
+          const std::vector<int>& settle_cells, uint32_t max_cost, WavefrontResult* result) {
   WavefrontOptions options;
   options.record_parents = false;
+  options.record_order = false;
   options.max_cost = max_cost;
-  return ComputeWavefront(costmap.geometry, costmap.penalty, {{cell, label, 0}}, options);
+  options.settle_cells = settle_cells;
+  wavefront->compute(sources, options, result);
 }
 
 // Each flattened frontier cell's value in a per-grid-cell array.
@@ -98,7 +101,8 @@ int SnapToPassable(const Costmap& costmap, const Eigen::Vector2d& point, double 
 StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pose2D& pose,
                                  const std::vector<TeamMemberState>& team, double now_s,
                                  const StrategyNeeds& needs, const StrategyInputOptions& options,
-                                 const std::vector<BlacklistedPoint>& blacklist) {
+                                 const std::vector<BlacklistedPoint>& blacklist,
+                                 StrategyWorkspace* workspace) {
   StrategyInput in;
   in.costmap = &costmap;
   in.robot_id = robot_id;
@@ -109,7 +113,11 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
   in.robot_cell = SnapToPassable(costmap, pose.translation(), options.snap_radius_m);
   if (in.robot_cell < 0) return in;
 
-  const WavefrontResult own = WaveFrom(costmap, in.robot_cell, robot_id);
+  StrategyWorkspace local;
+  StrategyWorkspace& ws = workspace != nullptr ? *workspace : local;
+  ws.wavefront.setGrid(costmap.geometry, costmap.penalty);
+  const WavefrontResult& own = ws.own;
+  Wave(&ws.wavefront, {{in.robot_cell, robot_id, 0}}, {}, kUnreached - 1, &ws.own);
   in.frontiers = FindFrontiers(costmap, own, options.frontier_search);
   in.blacklisted_cell_count = ApplyBlacklist(costmap.geometry, blacklist, own, &in.frontiers);
   int first = 0;
@@ -131,40 +139,51 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
   std::vector<int> team_cells(team.size(), -1);
   for (size_t i = 0; i < team.size(); ++i)
     team_cells[i] = SnapToPassable(costmap, team[i].pose.translation(), options.snap_radius_m);
+  // The other waves are read at the frontier cells only: each stops once it has settled them all.
+  std::vector<int> frontier_cells;
+  frontier_cells.reserve(static_cast<size_t>(in.frontier_cell_count));
+  for (const Frontier& f : in.frontiers)
+    frontier_cells.insert(frontier_cells.end(), f.cells.begin(), f.cells.end());
+  WavefrontResult& other = ws.other;
 
   if (needs.multiwave) {
-    // Sources by robot id, so every robot of the team computes the same partition.
+    // Sources by robot id, so every robot of the team computes the same partition (equal travel:
+    // the smaller id).
     std::vector<std::pair<int, int>> robots = {{robot_id, in.robot_cell}};
     for (size_t i = 0; i < team.size(); ++i)
       if (team_cells[i] >= 0) robots.emplace_back(team[i].robot_id, team_cells[i]);
     std::sort(robots.begin(), robots.end());
     std::vector<WavefrontSource> sources;
     for (const auto& [id, cell] : robots) sources.push_back({cell, id, 0});
-    WavefrontOptions wave_options;
-    wave_options.record_parents = false;
-    const WavefrontResult multiwave =
-        ComputeWavefront(costmap.geometry, costmap.penalty, sources, wave_options);
-    in.multiwave_owner = AtFrontierCells(in, multiwave.label);
+    Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other);
+    in.multiwave_owner = AtFrontierCells(in, other.label);
   }
   const std::vector<uint32_t> unreached(static_cast<size_t>(in.frontier_cell_count), kUnreached);
   if (needs.team_waves) {
-    // A team member only matters where it is at least as close as this robot, so its wave may
-    // stop beyond the farthest frontier cell (cells beyond stay kUnreached).
-    const uint32_t bound = *std::max_element(in.own_cost.begin(), in.own_cost.end());
-    for (size_t i = 0; i < team.size(); ++i)
-      in.team_cost.push_back(
-          team_cells[i] < 0
-              ? unreached
-              : AtFrontierCells(in, WaveFrom(costmap, team_cells[i], team[i].robot_id, bound)
-                                        .cost));
+    // A team member only counts at a frontier it is at least as close to as this robot, so its
+    // wave may stop beyond the largest frontier travel cost (cells beyond stay kUnreached).
+    uint32_t bound = 0;
+    for (const Frontier& f : in.frontiers) bound = std::max(bound, f.travel_cost);
+    for (size_t i = 0; i < team.size(); ++i) {
+      if (team_cells[i] < 0) {
+        in.team_cost.push_back(unreached);
+        continue;
+      }
+      Wave(&ws.wavefront, {{team_cells[i], team[i].robot_id, 0}}, frontier_cells, bound, &other);
+      in.team_cost.push_back(AtFrontierCells(in, other.cost));
+    }
   }
   if (needs.target_waves) {
     for (const TeamMemberState& member : team) {
       const int cell = member.has_target
                            ? SnapToPassable(costmap, member.target, options.snap_radius_m)
                            : -1;
-      in.target_cost.push_back(
-          cell < 0 ? unreached : AtFrontierCells(in, WaveFrom(costmap, cell, member.robot_id).cost));
+      if (cell < 0) {
+        in.target_cost.push_back(unreached);
+        continue;
+      }
+      Wave(&ws.wavefront, {{cell, member.robot_id, 0}}, frontier_cells, kUnreached - 1, &other);
+      in.target_cost.push_back(AtFrontierCells(in, other.cost));
     }
   }
   return in;

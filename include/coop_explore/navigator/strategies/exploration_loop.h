@@ -118,6 +118,7 @@ class ExplorationLoop {
   std::optional<double> unreachable_since_s_;
   std::optional<ExplorationStep> final_step_;
   ExplorationStep last_step_;  // without frontiers
+  StrategyWorkspace workspace_;  // wave buffers reused between decisions (no state)
 };
 
 // Calls visit(name, field) for every parameter of the options (names as in

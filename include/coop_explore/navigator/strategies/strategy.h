@@ -66,8 +66,10 @@ struct StrategyInput {
   // this robot and every team member, by robot id), -1 if none.
   std::vector<int32_t> multiwave_owner;
   // needs.team_waves: team_cost[i][j] = travel cost of team[i] to frontier cell j, exact where it
-  // is <= the largest own_cost, else kUnreached (its wave stops there: enough to rank robots),
-  // and kUnreached where its wave does not get (e.g. no passable cell near its pose).
+  // is <= the largest frontier travel_cost (own cost of a frontier's closest cell), else exact or
+  // kUnreached (its wave stops there: enough to rank robots, a member farther from a frontier than
+  // this robot does not count), and kUnreached where its wave does not get (e.g. no passable cell
+  // near its pose).
   std::vector<std::vector<uint32_t>> team_cost;
   // needs.target_waves: target_cost[i][j] = travel cost from team[i]'s target to frontier cell j
   // (all kUnreached if team[i] has no target or it is not near a passable cell).
@@ -144,10 +146,22 @@ struct StrategyInputOptions {
   // passable cell within this radius; none: the robot has no wave.
   double snap_radius_m = 0.6;
 };
+// Scratch buffers BuildStrategyInput reuses from one decision to the next (waves over a
+// 1.6M-cell map need not reallocate their arrays every time). Holds no result: any workspace, or
+// none, gives the same input. One per exploration loop; not thread-safe.
+struct StrategyWorkspace {
+  Wavefront wavefront;
+  WavefrontResult own;    // the robot's own wave
+  WavefrontResult other;  // the multiwave, team and target waves, one after the other
+};
+// The waves stop as soon as they have what the input needs: the own wave covers every reachable
+// cell (the frontier search needs them all); the multiwave, team and target waves stop once they
+// have settled every frontier cell, team waves also beyond the largest frontier travel_cost.
 StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pose2D& pose,
                                  const std::vector<TeamMemberState>& team, double now_s,
                                  const StrategyNeeds& needs, const StrategyInputOptions& options,
-                                 const std::vector<BlacklistedPoint>& blacklist = {});
+                                 const std::vector<BlacklistedPoint>& blacklist = {},
+                                 StrategyWorkspace* workspace = nullptr);
 
 // The nearest passable cell to `point` within radius_m (inclusive; straight line to the cell
 // centre; ties: smaller index), or -1. A passable cell holding the point is returned as is.

@@ -1,0 +1,256 @@
+// The wavefront against a textbook Dijkstra over (cost, source position) pairs that implements
+// the rules of wavefront.h literally: cost, label, parent and order, on random grids with several
+// sources, equal costs (ties) everywhere, clamped penalties and every early stop.
+#include <algorithm>
+#include <queue>
+#include <random>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "coop_explore/common/wavefront.h"
+
+namespace coop_explore {
+namespace {
+
+struct Reference {
+  std::vector<uint32_t> cost;
+  std::vector<int32_t> position;  // of the owning source, -1 unreached
+  std::vector<int32_t> label;
+  std::vector<int32_t> parent;
+  std::vector<int> order;
+};
+
+// Step cost from `from` to `to` (neighbours), kUnreached if the move is not allowed.
+uint32_t Step(const GridGeometry& g, const std::vector<uint16_t>& penalty, int from, int to) {
+  const int dx = g.cellX(to) - g.cellX(from), dy = g.cellY(to) - g.cellY(from);
+  if (penalty[to] == kBlocked) return kUnreached;
+  if (dx != 0 && dy != 0 &&
+      (penalty[g.index(g.cellX(from) + dx, g.cellY(from))] == kBlocked ||
+       penalty[g.index(g.cellX(from), g.cellY(from) + dy)] == kBlocked))
+    return kUnreached;
+  return WavefrontStepCost(dx != 0 && dy != 0 ? kDiagonalStep : kStraightStep, penalty[to]);
+}
+
+std::vector<int> Neighbours(const GridGeometry& g, int cell) {
+  std::vector<int> out;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int x = g.cellX(cell) + dx, y = g.cellY(cell) + dy;
+      if ((dx || dy) && g.contains(x, y)) out.push_back(g.index(x, y));
+    }
+  return out;
+}
+
+Reference Dijkstra(const GridGeometry& g, const std::vector<uint16_t>& penalty,
+                   const std::vector<WavefrontSource>& sources) {
+  const size_t n = static_cast<size_t>(g.size());
+  Reference r{std::vector<uint32_t>(n, kUnreached), std::vector<int32_t>(n, -1),
+              std::vector<int32_t>(n, -1), std::vector<int32_t>(n, -1), {}};
+  using Key = std::tuple<uint32_t, int, int>;  // cost, source position, cell
+  std::priority_queue<Key, std::vector<Key>, std::greater<Key>> open;
+  for (size_t i = 0; i < sources.size(); ++i) {
+    const WavefrontSource& s = sources[i];
+    if (s.cell < 0 || s.cell >= g.size() || penalty[s.cell] == kBlocked) continue;
+    open.push({s.initial_cost, static_cast<int>(i), s.cell});
+  }
+  std::vector<bool> done(n, false);
+  while (!open.empty()) {
+    const auto [c, pos, cell] = open.top();
+    open.pop();
+    if (done[cell]) continue;
+    done[cell] = true;
+    r.cost[cell] = c;
+    r.position[cell] = pos;
+    r.label[cell] = sources[pos].label;
+    r.order.push_back(cell);  // by (cost, position, cell): re-sorted by (cost, cell) below
+    for (const int next : Neighbours(g, cell)) {
+      const uint32_t step = Step(g, penalty, cell, next);
+      if (step != kUnreached && !done[next]) open.push({c + step, pos, next});
+    }
+  }
+  std::stable_sort(r.order.begin(), r.order.end(), [&r](int a, int b) {
+    return r.cost[a] != r.cost[b] ? r.cost[a] < r.cost[b] : a < b;
+  });
+  // Parents: the smallest-index neighbour on a least-cost path of the same source; -1 where the
+  // cell is its owner's own source cell.
+  for (int cell = 0; cell < g.size(); ++cell) {
+    if (r.cost[cell] == kUnreached) continue;
+    const WavefrontSource& owner = sources[r.position[cell]];
+    if (owner.cell == cell && owner.initial_cost == r.cost[cell]) continue;
+    for (const int p : Neighbours(g, cell)) {  // by increasing index
+      if (r.cost[p] == kUnreached || r.position[p] != r.position[cell]) continue;
+      const uint32_t step = Step(g, penalty, p, cell);
+      if (step != kUnreached && r.cost[p] + step == r.cost[cell]) {
+        r.parent[cell] = p;
+        break;
+      }
+    }
+  }
+  return r;
+}
+
+GridGeometry RandomGeometry(std::mt19937& rng) {
+  GridGeometry g;
+  g.width = std::uniform_int_distribution<int>(1, 40)(rng);
+  g.height = std::uniform_int_distribution<int>(1, 40)(rng);
+  g.resolution_m = 0.05;
+  return g;
+}
+
+// Few distinct penalties, so equal costs (ties between sources and between parents) are common.
+std::vector<uint16_t> RandomPenalty(const GridGeometry& g, std::mt19937& rng) {
+  std::vector<uint16_t> penalty(static_cast<size_t>(g.size()));
+  std::uniform_int_distribution<int> pick(0, 99);
+  const int blocked = pick(rng) / 3;
+  for (uint16_t& p : penalty) {
+    const int r = pick(rng);
+    p = r < blocked ? kBlocked : r < 60 ? 0 : r < 80 ? 100 : r < 95 ? 41 : 5000 + r;  // > kMaxPenalty: clamped
+  }
+  return penalty;
+}
+
+std::vector<WavefrontSource> RandomSources(const GridGeometry& g, std::mt19937& rng) {
+  std::vector<WavefrontSource> sources;
+  const int count = std::uniform_int_distribution<int>(1, 5)(rng);
+  std::uniform_int_distribution<int> cell(-2, g.size() + 1);  // a few outside the grid
+  std::uniform_int_distribution<int> cost(0, 3);
+  for (int i = 0; i < count; ++i) {
+    WavefrontSource s;
+    s.cell = i > 0 && cost(rng) == 0 ? sources.front().cell : cell(rng);  // shared cells too
+    s.label = 10 + std::uniform_int_distribution<int>(0, 3)(rng);         // labels may repeat
+    s.initial_cost = static_cast<uint32_t>(cost(rng)) * 1000;             // equal costs common
+    sources.push_back(s);
+  }
+  return sources;
+}
+
+void ExpectMatches(const Reference& ref, const WavefrontResult& r, const std::string& what) {
+  ASSERT_EQ(r.cost, ref.cost) << what;
+  ASSERT_EQ(r.label, ref.label) << what;
+  ASSERT_EQ(r.parent, ref.parent) << what;
+  ASSERT_EQ(r.order, ref.order) << what;
+}
+
+TEST(WavefrontReference, FullWaveMatchesTheReferenceExactly) {
+  std::mt19937 rng(11);
+  Wavefront reused;  // one workspace across grids of every size
+  for (int trial = 0; trial < 400; ++trial) {
+    const GridGeometry g = RandomGeometry(rng);
+    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
+    const std::vector<WavefrontSource> sources = RandomSources(g, rng);
+    const Reference ref = Dijkstra(g, penalty, sources);
+    const std::string what = "trial " + std::to_string(trial);
+    ExpectMatches(ref, ComputeWavefront(g, penalty, sources), what);
+    reused.setGrid(g, penalty);
+    WavefrontResult r;
+    reused.compute(sources, {}, &r);
+    ExpectMatches(ref, r, what + " (reused workspace)");
+    // Without parents and order the costs and labels are the same.
+    WavefrontOptions lean;
+    lean.record_parents = false;
+    lean.record_order = false;
+    reused.compute(sources, lean, &r);
+    ASSERT_EQ(r.cost, ref.cost) << what;
+    ASSERT_EQ(r.label, ref.label) << what;
+    ASSERT_TRUE(r.parent.empty() && r.order.empty()) << what;
+  }
+}
+
+TEST(WavefrontReference, TiesGoToTheSourceListedFirst) {
+  GridGeometry g;
+  g.width = 9;
+  g.height = 1;
+  const std::vector<uint16_t> penalty(9, 0);
+  // Cell 4 is 4 steps from both ends.
+  WavefrontResult a = ComputeWavefront(g, penalty, {{0, 7, 0}, {8, 3, 0}});
+  WavefrontResult b = ComputeWavefront(g, penalty, {{8, 3, 0}, {0, 7, 0}});
+  EXPECT_EQ(a.label[4], 7);
+  EXPECT_EQ(b.label[4], 3);
+  EXPECT_EQ(a.cost[4], 4 * kStraightStep);
+  // Two sources on one cell at equal cost: the first listed owns it.
+  WavefrontResult c = ComputeWavefront(g, penalty, {{2, 5, 0}, {2, 6, 0}});
+  EXPECT_EQ(c.label[2], 5);
+  EXPECT_EQ(c.label[8], 5);
+}
+
+// Every early stop leaves every cell within its bound exact, and nothing unsettled marked reached.
+TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
+  std::mt19937 rng(12);
+  Wavefront wavefront;
+  WavefrontResult r;
+  for (int trial = 0; trial < 300; ++trial) {
+    const GridGeometry g = RandomGeometry(rng);
+    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
+    const std::vector<WavefrontSource> sources = RandomSources(g, rng);
+    const Reference ref = Dijkstra(g, penalty, sources);
+    wavefront.setGrid(g, penalty);
+    const std::string what = "trial " + std::to_string(trial);
+    std::uniform_int_distribution<int> cell(0, g.size() - 1);
+
+    // max_cost: exactly the cells within it.
+    WavefrontOptions bounded;
+    bounded.max_cost = std::uniform_int_distribution<uint32_t>(0, 30000)(rng);
+    wavefront.compute(sources, bounded, &r);
+    for (int i = 0; i < g.size(); ++i) {
+      const bool inside = ref.cost[i] <= bounded.max_cost;
+      ASSERT_EQ(r.cost[i], inside ? ref.cost[i] : kUnreached) << what << " cell " << i;
+      ASSERT_EQ(r.label[i], inside ? ref.label[i] : -1) << what;
+      ASSERT_EQ(r.parent[i], inside ? ref.parent[i] : -1) << what;
+    }
+    std::vector<int> expected_order;
+    for (const int c : ref.order)
+      if (ref.cost[c] <= bounded.max_cost) expected_order.push_back(c);
+    ASSERT_EQ(r.order, expected_order) << what;
+
+    // settle_cells / stop_cell: every cell up to the dearest awaited one is exact; the others are
+    // exact or unreached, and `order` lists exactly the reached cells.
+    for (int variant = 0; variant < 2; ++variant) {
+      WavefrontOptions stop;
+      uint32_t bound = 0;
+      if (variant == 0) {
+        for (int k = 0; k < 4; ++k) stop.settle_cells.push_back(cell(rng));
+        for (const int c : stop.settle_cells)
+          if (ref.cost[c] != kUnreached) bound = std::max(bound, ref.cost[c]);
+      } else {
+        stop.stop_cell = cell(rng);
+        bound = ref.cost[stop.stop_cell];
+      }
+      wavefront.compute(sources, stop, &r);
+      int reached = 0;
+      for (int i = 0; i < g.size(); ++i) {
+        if (ref.cost[i] <= bound) {
+          ASSERT_EQ(r.cost[i], ref.cost[i]) << what << " variant " << variant;
+        }
+        if (r.cost[i] == kUnreached) {
+          ASSERT_EQ(r.label[i], -1) << what;
+          continue;
+        }
+        ++reached;
+        ASSERT_EQ(r.cost[i], ref.cost[i]) << what;
+        ASSERT_EQ(r.label[i], ref.label[i]) << what;
+        ASSERT_EQ(r.parent[i], ref.parent[i]) << what;
+      }
+      ASSERT_EQ(static_cast<int>(r.order.size()), reached) << what;
+      ASSERT_TRUE(std::is_sorted(r.order.begin(), r.order.end(), [&](int a, int b) {
+        return std::make_pair(r.cost[a], a) < std::make_pair(r.cost[b], b);
+      })) << what;
+    }
+  }
+}
+
+TEST(WavefrontReference, SettleCellsStopTheWaveEarly) {
+  GridGeometry g;
+  g.width = g.height = 200;
+  const std::vector<uint16_t> penalty(static_cast<size_t>(g.size()), 0);
+  WavefrontOptions options;
+  options.settle_cells = {g.index(10, 0), g.index(0, 20)};
+  const WavefrontResult r = ComputeWavefront(g, penalty, {{0, 0, 0}}, options);
+  EXPECT_EQ(r.cost[g.index(0, 20)], 20 * kStraightStep);
+  EXPECT_EQ(r.cost[g.index(10, 0)], 10 * kStraightStep);
+  EXPECT_FALSE(r.reached(g.index(199, 199)));
+  EXPECT_LT(r.order.size(), 1000u);  // a quarter disc of radius ~21 cells, not 40000 cells
+}
+
+}  // namespace
+}  // namespace coop_explore

@@ -1,0 +1,128 @@
+// BuildStrategyInput stops its multiwave, team and target waves early (once every frontier cell
+// is settled; team waves also beyond the largest frontier travel cost) and reuses one workspace.
+// Here the same inputs are rebuilt from full, fresh ComputeWavefront runs: the arrays agree where
+// the contract says so, and every strategy decides exactly the same.
+#include <algorithm>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "coop_explore/navigator/strategies/builtin_strategies.h"
+#include "test_helpers.h"
+
+namespace coop_explore {
+namespace {
+
+using testing::Member;
+
+std::vector<uint32_t> FullCostsAt(const StrategyInput& in, const std::vector<WavefrontSource>& s) {
+  const WavefrontResult w = ComputeWavefront(in.costmap->geometry, in.costmap->penalty, s);
+  std::vector<uint32_t> out;
+  for (int j = 0; j < in.frontier_cell_count; ++j) out.push_back(w.cost[in.cellAt(j)]);
+  return out;
+}
+
+// The input with every wave run in full (what BuildStrategyInput computed before early stops).
+StrategyInput WithFullWaves(StrategyInput in, const StrategyNeeds& needs,
+                            const StrategyInputOptions& options) {
+  const Costmap& c = *in.costmap;
+  std::vector<int> team_cells;
+  for (const TeamMemberState& m : in.team)
+    team_cells.push_back(SnapToPassable(c, m.pose.translation(), options.snap_radius_m));
+  if (needs.multiwave) {
+    std::vector<std::pair<int, int>> robots = {{in.robot_id, in.robot_cell}};
+    for (size_t i = 0; i < in.team.size(); ++i)
+      if (team_cells[i] >= 0) robots.emplace_back(in.team[i].robot_id, team_cells[i]);
+    std::sort(robots.begin(), robots.end());
+    std::vector<WavefrontSource> sources;
+    for (const auto& [id, cell] : robots) sources.push_back({cell, id, 0});
+    const WavefrontResult w = ComputeWavefront(c.geometry, c.penalty, sources);
+    in.multiwave_owner.clear();
+    for (int j = 0; j < in.frontier_cell_count; ++j) in.multiwave_owner.push_back(w.label[in.cellAt(j)]);
+  }
+  const std::vector<uint32_t> unreached(static_cast<size_t>(in.frontier_cell_count), kUnreached);
+  if (needs.team_waves) {
+    in.team_cost.clear();
+    for (size_t i = 0; i < in.team.size(); ++i)
+      in.team_cost.push_back(team_cells[i] < 0 ? unreached
+                                               : FullCostsAt(in, {{team_cells[i], 0, 0}}));
+  }
+  if (needs.target_waves) {
+    in.target_cost.clear();
+    for (const TeamMemberState& m : in.team) {
+      const int cell = m.has_target ? SnapToPassable(c, m.target, options.snap_radius_m) : -1;
+      in.target_cost.push_back(cell < 0 ? unreached : FullCostsAt(in, {{cell, 0, 0}}));
+    }
+  }
+  return in;
+}
+
+TEST(EarlyStop, DecisionsAreThoseOfTheFullWaves) {
+  std::mt19937 rng(21);
+  const StrategyInputOptions options = testing::TestInputOptions();
+  StrategyWorkspace workspace;  // reused across maps of different sizes, as the loop does
+  int compared = 0, stopped_early = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int width = 15 + trial % 20, height = 12 + trial % 13;
+    Costmap c = testing::RandomCostmap(width, height, 0.55 + 0.4 * (trial % 5) / 4.0, &rng);
+    // Penalties of a few levels, so equal travel costs (ties between robots) stay common.
+    for (uint16_t& p : c.penalty)
+      if (p != kBlocked) p = static_cast<uint16_t>(rng() % 4 == 0 ? 100 * (rng() % 3) : 0);
+    std::vector<int> free_cells;
+    for (int i = 0; i < c.geometry.size(); ++i)
+      if (c.penalty[i] != kBlocked) free_cells.push_back(i);
+    if (free_cells.size() < 10) continue;
+    std::shuffle(free_cells.begin(), free_cells.end(), rng);
+    std::vector<TeamMemberState> team;
+    for (int r = 1; r <= 4; ++r) {
+      const Eigen::Vector2d p = c.geometry.indexToWorld(free_cells[r]);
+      TeamMemberState m = Member(r, {p.x(), p.y(), 0.0});
+      m.has_target = r != 3;
+      m.target = c.geometry.indexToWorld(free_cells[r + 4]);
+      team.push_back(m);
+    }
+    const Eigen::Vector2d own = c.geometry.indexToWorld(free_cells[0]);
+    const Pose2D pose{own.x(), own.y(), 0.0};
+    const StrategyNeeds all{true, true, true};
+    const StrategyInput early =
+        BuildStrategyInput(c, 2, pose, team, 0.0, all, options, {}, &workspace);
+    if (early.frontiers.empty()) continue;
+    const StrategyInput full = WithFullWaves(early, all, options);
+    const std::string what = "trial " + std::to_string(trial);
+    EXPECT_EQ(early.multiwave_owner, full.multiwave_owner) << what;
+    EXPECT_EQ(early.target_cost, full.target_cost) << what;
+    uint32_t bound = 0;
+    for (const Frontier& f : early.frontiers) bound = std::max(bound, f.travel_cost);
+    ASSERT_EQ(early.team_cost.size(), full.team_cost.size());
+    for (size_t i = 0; i < full.team_cost.size(); ++i)
+      for (int j = 0; j < early.frontier_cell_count; ++j) {
+        const uint32_t e = early.team_cost[i][j], f = full.team_cost[i][j];
+        if (f <= bound) {
+          EXPECT_EQ(e, f) << what;
+        } else {
+          EXPECT_TRUE(e == f || e == kUnreached) << what;
+          stopped_early += e == kUnreached;
+        }
+      }
+    EXPECT_EQ(MinPosRanks(early), MinPosRanks(full)) << what;
+    // The same input without a workspace is the same.
+    const StrategyInput fresh = BuildStrategyInput(c, 2, pose, team, 0.0, all, options);
+    EXPECT_EQ(fresh.own_cost, early.own_cost) << what;
+    EXPECT_EQ(fresh.multiwave_owner, early.multiwave_owner) << what;
+    EXPECT_EQ(fresh.team_cost, early.team_cost) << what;
+    EXPECT_EQ(fresh.target_cost, early.target_cost) << what;
+    for (const std::string& name : BuiltinStrategyNames()) {
+      const auto strategy = testing::Configured(name);
+      const StrategyDecision a = strategy->decide(early), b = strategy->decide(full);
+      EXPECT_EQ(a.kind, b.kind) << what << " " << name;
+      EXPECT_EQ(a.target_cell, b.target_cell) << what << " " << name;
+      EXPECT_EQ(a.reason, b.reason) << what << " " << name;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(stopped_early, 0);  // the bound did cut some team waves short
+}
+
+}  // namespace
+}  // namespace coop_explore
