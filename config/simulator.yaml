@@ -19,9 +19,11 @@ odometry_noise_scale: 1.0
 # A contact ends (and the next one counts again) once the robot is this far clear of every
 # obstacle [m].
 contact_release_m: 0.02
-# speed 0 ("as fast as the nodes keep up"): never step more than this past the last cmd_vel of a
-# robot that is driving [s] (0 = run flat out) ...
-sync_lag_s: 0.25
-# ... and stop waiting for a robot that stayed silent this long (wall clock) [s], until its next
-# cmd_vel.
-sync_timeout_s: 1.0
+# Lockstep (launch argument `lockstep`, on by default with speed 0): the clock never runs more
+# than lockstep_lag_s [s, sim] past the slowest node's progress on /sim/progress (the operators,
+# mappers and navigators report it). At least the odometry period (a scan waits that long for its
+# tf), below the robots' watchdog_timeout_s.
+lockstep_lag_s: 0.1
+# ... and a node that makes no progress for this long [s, wall clock] while the clock waits for it
+# is no longer waited for (a crashed node never hangs the run), until it reports again.
+lockstep_timeout_s: 3.0

@@ -8,7 +8,11 @@
   <arg name="robots" default="5"/>                  <!-- 1 .. 10 (or more) -->
   <arg name="strategy" default="nearest_frontier"/>
   <arg name="seed" default="0"/>                    <!-- drives every random stream of the run -->
-  <arg name="speed" default="1"/>                   <!-- sim time / wall time; 0 = as fast as the simulator steps (the nodes may not keep up: docs/experiments.md) -->
+  <arg name="speed" default="1"/>                   <!-- sim time / wall time; 0 = as fast as the nodes keep up (lockstep) -->
+  <!-- The simulator's clock waits for every operator, mapper and navigator (results do not depend
+       on the machine's speed; docs/experiments.md, Speed). Off by default at speed > 0, where the
+       nodes must keep up on their own, as on real robots. -->
+  <arg name="lockstep" default="$(eval float(arg('speed')) == 0)"/>
   <arg name="explore" default="true"/>              <!-- start exploring at once -->
   <arg name="rviz" default="false"/>
   <!-- The gateways' radio model (off, as in the paper: every message arrives). -->
@@ -42,6 +46,7 @@
     <arg name="robots" value="$(arg robots)"/>
     <arg name="starts" value="$(arg starts)"/>
     <arg name="speed" value="$(arg speed)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="start_paused" value="$(arg start_gate)"/>
     <arg name="output" value="$(arg output)"/>
@@ -80,7 +85,7 @@
     <rosparam param="start_gate_topics" subst_value="true">$(arg start_gate_topics)</rosparam>
     <rosparam subst_value="true" param="run_info">
       {world: "$(arg world)", strategy: "$(arg strategy)", robots: $(arg robots), seed: $(arg seed),
-       speed: $(arg speed), radio: $(arg radio), run_id: "$(arg run_id)"}
+       speed: $(arg speed), lockstep: $(arg lockstep), radio: $(arg radio), run_id: "$(arg run_id)"}
     </rosparam>
   </node>
 

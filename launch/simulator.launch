@@ -3,18 +3,22 @@
      robots: how many robots (the first N start poses; 0 = all of the world's)
      starts: "x y yaw; x y yaw; ..." in world, overriding the world's start poses (required for a
              bare map_server YAML)
-     speed:  real-time factor (1 = real time, 0 = as fast as the robots' cmd_vel keep up)
+     speed:  real-time factor (1 = real time); with lockstep a cap (0 = as fast as the nodes keep up)
+     lockstep: the clock waits for the robot nodes' progress on /sim/progress (default: speed 0);
+             sets /sim/lockstep, which makes the operators, mappers and navigators report it
      seed:   the run's seed (-1 = the world's) -->
 <launch>
   <arg name="world" default="hospital"/>
   <arg name="robots" default="0"/>
   <arg name="starts" default=""/>
   <arg name="speed" default="1"/>
+  <arg name="lockstep" default="$(eval float(arg('speed')) == 0)"/>
   <arg name="seed" default="-1"/>
   <arg name="start_paused" default="false"/>
   <arg name="output" default="screen"/>
 
   <param name="/use_sim_time" value="true"/>
+  <param name="/sim/lockstep" value="$(arg lockstep)"/>
   <node pkg="coop_explore" type="simulator" name="simulator" output="$(arg output)" required="true">
     <rosparam command="load" file="$(find coop_explore)/config/simulator.yaml"/>
     <param name="worlds_dir" value="$(find coop_explore)/worlds"/>
@@ -22,6 +26,7 @@
     <param name="robots" value="$(arg robots)"/>
     <param name="starts" value="$(arg starts)"/>
     <param name="speed" value="$(arg speed)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="start_paused" value="$(arg start_paused)"/>
   </node>

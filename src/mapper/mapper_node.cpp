@@ -15,6 +15,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "conversions.h"
+#include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/mapper/mapper.h"
 #include "coop_explore/mapper/mapper_options_io.h"
 #include "node_constants.h"
@@ -39,15 +40,16 @@ class MapperNode {
         mapper_(std::move(mapper)),
         tf_listener_(tf_buffer_) {
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>(kMapTopic, 1, true);
-    keyframes_pub_ = nh_.advertise<coop_explore::LocalizedScan>(kKeyframesOutTopic, 100);
+    // Latched: a gateway that subscribes late still gets the last keyframe (it dedups by seq and
+    // announces the seqs it never got as holes).
+    keyframes_pub_ = nh_.advertise<coop_explore::LocalizedScan>(kKeyframesOutTopic, 100, /*latch=*/true);
     graph_pub_ = nh_.advertise<visualization_msgs::MarkerArray>(kGraphTopic, 1, true);
     status_pub_ = nh_.advertise<coop_explore::MapperStatus>(kStatusTopic, 10, true);
     scan_sub_ = nh_.subscribe(kScanTopic, 20, &MapperNode::OnScan, this);
     keyframes_sub_ = nh_.subscribe(kKeyframesInTopic, 500, &MapperNode::OnKeyframe, this);
     get_map_srv_ = nh_.advertiseService(kGetMapService, &MapperNode::OnGetMap, this);
     tf_timer_ = nh_.createTimer(ros::Duration(node_options_.tf_publish_period_s), &MapperNode::OnTfTimer, this);
-    map_timer_ = nh_.createTimer(ros::Duration(std::min(0.1, node_options_.map_publish_period_s)),
-                                 &MapperNode::OnMapTimer, this);
+    map_timer_ = nh_.createTimer(map_check_period_, &MapperNode::OnMapTimer, this);
     status_timer_ = nh_.createTimer(ros::Duration(node_options_.status_period_s), &MapperNode::OnStatusTimer, this);
     PublishStatus();
     ROS_INFO("mapper of robot %d: team of %zu, keyframes every %.2f m / %.2f rad, map at %.3f m",
@@ -77,6 +79,20 @@ class MapperNode {
   }
 
   void OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    last_scan_until_ = SimProgressReporter::NextScan(*msg);
+    AcceptScan(msg);
+    ReportScanProgress();
+  }
+
+  // Lockstep (simulation): every scan received so far is dealt with, except those waiting for tf.
+  void ReportScanProgress() {
+    if (!pending_scans_.empty())
+      progress_.Done("scan", pending_scans_.front()->header.stamp);
+    else if (!last_scan_until_.isZero())
+      progress_.Done("scan", last_scan_until_);
+  }
+
+  void AcceptScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     CheckClock();
     const ros::Time now = ros::Time::now();
     if (msg->header.stamp + ros::Duration(node_options_.max_scan_age_s) < now) {
@@ -187,9 +203,11 @@ class MapperNode {
     if (CheckClock()) return;
     PublishTf();
     ProcessPendingScans();
+    ReportScanProgress();
   }
 
-  void OnMapTimer(const ros::TimerEvent&) {
+  void OnMapTimer(const ros::TimerEvent& event) {
+    const auto progress = progress_.DoneWhenReturning("map", event.current_expected + map_check_period_);
     const ros::Time now = ros::Time::now();
     if (mapper_->mapRevision() != last_map_revision_ &&
         (last_map_publish_.isZero() || now >= last_map_publish_ + ros::Duration(node_options_.map_publish_period_s) ||
@@ -226,6 +244,7 @@ class MapperNode {
   const int robot_id_;
   const std::vector<Pose2D> starts_;
   const std::string odom_frame_, base_frame_;
+  const ros::Duration map_check_period_{std::min(0.1, node_options_.map_publish_period_s)};
   std::string laser_frame_;
   std::unique_ptr<Mapper> mapper_;
   tf2_ros::Buffer tf_buffer_;
@@ -239,6 +258,8 @@ class MapperNode {
   ros::Time last_now_, last_tf_stamp_, last_map_publish_, last_graph_publish_;
   uint64_t last_map_revision_ = ~0ull;
   uint64_t last_graph_revision_ = ~0ull;
+  SimProgressReporter progress_;
+  ros::Time last_scan_until_;
 };
 
 // Reads robot_id, starts and the numeric options from the private namespace; lists every problem.

@@ -22,6 +22,7 @@
 
 #include "conversions.h"
 #include "coop_explore/ExploreAction.h"
+#include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/common/pose2d.h"
 #include "coop_explore/navigator/costmap_builder.h"
 #include "coop_explore/navigator/navigation.h"
@@ -453,7 +454,9 @@ class NavigatorNode {
   }
 
   // ---- control cycle ----
-  void OnControl(const ros::TimerEvent&) {
+  void OnControl(const ros::TimerEvent& event) {
+    const auto progress = progress_.DoneWhenReturning(
+        "control", event.current_expected + ros::Duration(1.0 / options_.control_rate_hz));
     const double now = ros::Time::now().toSec();
     ros::Time stamp;
     const std::optional<Pose2D> pose = LookupPose(&stamp);
@@ -619,6 +622,7 @@ class NavigatorNode {
   std::optional<Eigen::Vector2d> exploration_target_;
   double explore_start_s_ = 0.0, explore_timeout_s_ = 0.0, next_exploration_s_ = 0.0;
   int frontier_count_ = 0;
+  SimProgressReporter progress_;
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 
 #include "conversions.h"
 #include "coop_explore/Command.h"
+#include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/operator/operator.h"
 #include "coop_explore/operator/parameters.h"
 #include "topics.h"
@@ -48,6 +49,11 @@ class OperatorNode {
       marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>(topics::kMarkers, 1);
     cmd_sub_ = nh_.subscribe(topics::kCommand, 5, &OperatorNode::OnCommand, this);
     scan_filter_.registerCallback(&OperatorNode::OnScan, this);
+    // Lockstep (simulation): a scan the tf filter drops is dealt with, too.
+    scan_filter_.registerFailureCallback(
+        [this](const sensor_msgs::LaserScan::ConstPtr& msg, tf2_ros::FilterFailureReason) {
+          progress_.Done("scan", SimProgressReporter::NextScan(*msg));
+        });
     watchdog_ = nh_.createTimer(ros::Duration(0.5 * params_.node.scan_timeout_s),
                                 &OperatorNode::OnWatchdog, this);
     PublishStuck(false);
@@ -67,6 +73,7 @@ class OperatorNode {
   }
 
   void OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    const auto progress = progress_.DoneWhenReturning("scan", SimProgressReporter::NextScan(*msg));
     const ros::Time now = ros::Time::now();
     if (now < last_step_time_) {  // simulated time went backwards (a reset): start over
       ROS_WARN("operator: time moved backwards, resetting the local map");
@@ -155,6 +162,7 @@ class OperatorNode {
   ros::Publisher cmd_vel_pub_, stuck_pub_, marker_pub_;
   ros::Subscriber cmd_sub_;
   ros::Timer watchdog_;
+  SimProgressReporter progress_;
 
   DesiredMotion desired_;
   bool have_command_ = false;

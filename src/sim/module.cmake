@@ -2,7 +2,7 @@
 coop_add_library(coop_sim
   SOURCES src/sim/robot_model.cpp src/sim/kinematics.cpp src/sim/collision.cpp
           src/sim/odometry.cpp src/sim/laser.cpp src/sim/world.cpp src/sim/simulator.cpp
-          src/sim/wander.cpp
+          src/sim/wander.cpp src/sim/progress_sync.cpp
   LIBS coop_common mrpt::maps yaml-cpp opencv_core opencv_imgcodecs Eigen3::Eigen)
 
 coop_add_node(simulator
@@ -13,7 +13,7 @@ coop_add_unit_test(test_sim
   SOURCES test/unit/sim/world_test.cpp test/unit/sim/laser_test.cpp
           test/unit/sim/kinematics_test.cpp test/unit/sim/collision_test.cpp
           test/unit/sim/odometry_test.cpp test/unit/sim/simulator_test.cpp
-          test/unit/sim/command_sync_test.cpp test/unit/sim/config_test.cpp
+          test/unit/sim/progress_sync_test.cpp test/unit/sim/config_test.cpp
   LIBS coop_sim opencv_imgcodecs opencv_core)
 
 coop_add_rostest(test/integration/simulator.test DEPENDENCIES simulator)

@@ -3,6 +3,7 @@
 // which owns the ROS side: topics, tf, services and the paced step loop.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -20,8 +21,10 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "conversions.h"
+#include "coop_explore/SimProgress.h"
 #include "coop_explore/StepSimulation.h"
-#include "coop_explore/sim/command_sync.h"
+#include "coop_explore/common/ros/sim_progress.h"
+#include "coop_explore/sim/progress_sync.h"
 #include "coop_explore/sim/simulator.h"
 #include "node_constants.h"
 
@@ -35,17 +38,16 @@ struct NodeOptions {
   std::string worlds_dir;  // where world names are looked up
   std::string starts;      // "x y yaw; ..." overriding the world's start poses
   int robots = 0;          // the first N start poses; 0 = all
-  double speed = 1.0;      // real-time factor; 0 = as fast as possible
+  double speed = 1.0;      // real-time factor (a cap in lockstep); 0 = no pacing
   int seed = -1;           // < 0: the world's seed (or 1)
   std::string robot_model;            // "" = the world's model
   double watchdog_timeout_s = -1.0;   // < 0: the model's
   double laser_range_noise_std_m = -1.0;  // < 0: the world's
   double odometry_noise_scale = 1.0;  // multiplies every odometry noise parameter
   bool start_paused = false;
-  // speed 0 only: do not step more than this past a driving robot's last cmd_vel (0 = off) ...
-  double sync_lag_s = 0.25;
-  // ... and stop waiting for a robot silent this long (wall clock) until its next cmd_vel.
-  double sync_timeout_s = 1.0;
+  // Lockstep: the clock waits for the nodes' progress on /sim/progress (ProgressSync).
+  bool lockstep = false;
+  ProgressSyncOptions sync;
   SimulatorOptions sim;
 
   std::vector<std::string> Validate() const {
@@ -56,8 +58,12 @@ struct NodeOptions {
     if (!robot_model.empty() && !RobotModel::Preset(robot_model))
       problems.push_back("~robot_model '" + robot_model + "' is unknown (pioneer3at, pioneer3dx)");
     if (!(odometry_noise_scale >= 0.0)) problems.push_back("~odometry_noise_scale must be >= 0");
-    if (!(sync_lag_s >= 0.0)) problems.push_back("~sync_lag_s must be >= 0");
-    if (!(sync_timeout_s > 0.0)) problems.push_back("~sync_timeout_s must be > 0");
+    for (const std::string& p : sync.Validate()) problems.push_back(p);
+    if (lockstep && sim.odom_rate_hz > 0.0 && sync.lag_s < 1.0 / sim.odom_rate_hz - 1e-9)
+      problems.push_back("~lockstep_lag_s (" + std::to_string(sync.lag_s) +
+                         " s) must be >= the odometry period 1/odom_rate_hz (" +
+                         std::to_string(1.0 / sim.odom_rate_hz) +
+                         " s): a scan waits that long for its tf, so the nodes would stall");
     return problems;
   }
 };
@@ -82,8 +88,9 @@ NodeOptions ReadOptions(const ros::NodeHandle& pnh) {
   pnh.param("laser_range_noise_std_m", o.laser_range_noise_std_m, o.laser_range_noise_std_m);
   pnh.param("odometry_noise_scale", o.odometry_noise_scale, o.odometry_noise_scale);
   pnh.param("start_paused", o.start_paused, o.start_paused);
-  pnh.param("sync_lag_s", o.sync_lag_s, o.sync_lag_s);
-  pnh.param("sync_timeout_s", o.sync_timeout_s, o.sync_timeout_s);
+  pnh.param("lockstep", o.lockstep, o.lockstep);
+  pnh.param("lockstep_lag_s", o.sync.lag_s, o.sync.lag_s);
+  pnh.param("lockstep_timeout_s", o.sync.timeout_s, o.sync.timeout_s);
   pnh.param("step_s", o.sim.step_s, o.sim.step_s);
   pnh.param("odom_rate_hz", o.sim.odom_rate_hz, o.sim.odom_rate_hz);
   pnh.param("collision_substep_cells", o.sim.collision_substep_cells,
@@ -130,10 +137,11 @@ std::string BuildWorld(NodeOptions* o, World* world) {
   }
   o->sim.seed = o->seed >= 0 ? static_cast<uint64_t>(o->seed) : world->seed.value_or(1);
   for (const RobotSpec& spec : world->robots)
-    if (o->speed == 0.0 && o->sync_lag_s >= spec.model.watchdog_timeout_s)
-      return "~sync_lag_s (" + std::to_string(o->sync_lag_s) + " s) must be below " + spec.name +
-             "'s watchdog_timeout_s (" + std::to_string(spec.model.watchdog_timeout_s) +
-             " s), or robots stop while the clock waits for them";
+    if (o->lockstep && o->sync.lag_s >= spec.model.watchdog_timeout_s)
+      return "~lockstep_lag_s (" + std::to_string(o->sync.lag_s) + " s) must be below " +
+             spec.name + "'s watchdog_timeout_s (" +
+             std::to_string(spec.model.watchdog_timeout_s) +
+             " s), or robots brake while the clock waits for their operators";
   return "";
 }
 
@@ -144,11 +152,8 @@ class SimulatorNode {
         speed_(options.speed),
         paused_(options.start_paused),
         step_ns_(static_cast<uint64_t>(std::llround(sim_->options().step_s * 1e9))),
-        sync_(sim_->robotCount(),
-              options.speed == 0.0
-                  ? static_cast<uint64_t>(std::llround(options.sync_lag_s / sim_->options().step_s))
-                  : 0),
-        sync_timeout_s_(options.sync_timeout_s) {
+        lockstep_(options.lockstep),
+        sync_(options.sync) {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>(kClockTopic, 10);
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>(kMapTopic, 1, true);
     starts_pub_ = nh_.advertise<std_msgs::String>(kStartPosesTopic, 1, true);
@@ -185,9 +190,16 @@ class SimulatorNode {
     services_.push_back(nh_.advertiseService(kResumeService, &SimulatorNode::OnResume, this));
     services_.push_back(nh_.advertiseService(kResetService, &SimulatorNode::OnReset, this));
     services_.push_back(nh_.advertiseService(kStepService, &SimulatorNode::OnStep, this));
-    ROS_INFO("simulator: %d robots in %s, step %.3f s, speed %g%s, seed %llu, starts \"%s\"", n,
-             sim_->world().source.c_str(), sim_->options().step_s, speed_,
-             speed_ == 0.0 ? " (as fast as possible)" : "",
+    if (lockstep_)
+      progress_sub_ = nh_.subscribe(SimProgressReporter::kTopic, 200, &SimulatorNode::OnProgress, this,
+                                    ros::TransportHints().tcpNoDelay());
+    ROS_INFO("simulator: %d robots in %s, step %.3f s, speed %g%s, %s, seed %llu, starts \"%s\"",
+             n, sim_->world().source.c_str(), sim_->options().step_s, speed_,
+             speed_ == 0.0 ? " (no pacing)" : "",
+             lockstep_ ? ("lockstep with the nodes (lag " + std::to_string(options.sync.lag_s) +
+                          " s, timeout " + std::to_string(options.sync.timeout_s) + " s wall)")
+                             .c_str()
+                       : "no lockstep",
              static_cast<unsigned long long>(sim_->options().seed), starts_msg.data.c_str());
   }
 
@@ -201,7 +213,7 @@ class SimulatorNode {
         ResetPacing();
         continue;
       }
-      WaitForCommands(queue);
+      if (!WaitForProgress(queue)) continue;  // paused while waiting
       StepOnce();
       Pace();
     }
@@ -221,25 +233,49 @@ class SimulatorNode {
       return;
     }
     sim_->SetCommand(robot, *velocity);
-    sync_.Record(robot, sim_->stepCount());
   }
 
-  // At speed 0: holds the clock until every driving robot's commands are recent (CommandSync).
-  void WaitForCommands(ros::CallbackQueue* queue) {
+  void OnProgress(const coop_explore::SimProgress::ConstPtr& msg) {
+    if (msg->node.empty()) {
+      ROS_WARN_THROTTLE(5.0, "simulator: dropped a progress report without a node name");
+      return;
+    }
+    switch (sync_.Report(msg->node, static_cast<int64_t>(msg->until.toNSec()))) {
+      case ProgressSync::ReportOutcome::kJoined:
+        ROS_INFO("simulator: lockstep: %s joins (done until %.3f s)", msg->node.c_str(),
+                 msg->until.toSec());
+        break;
+      case ProgressSync::ReportOutcome::kRejoined:
+        ROS_WARN("simulator: lockstep: %s is back (done until %.3f s, clock %.3f s)",
+                 msg->node.c_str(), msg->until.toSec(), sim_->time_s());
+        break;
+      case ProgressSync::ReportOutcome::kUpdated:
+        break;
+    }
+  }
+
+  // Lockstep: holds the clock until every active node is done with the work due before the next
+  // step (less the lag); drops a node that makes no progress for lockstep_timeout_s (wall).
+  // False if the simulation was paused meanwhile.
+  bool WaitForProgress(ros::CallbackQueue* queue) {
+    if (!lockstep_) return true;
+    const int64_t next_ns = static_cast<int64_t>((sim_->stepCount() + 1) * step_ns_);
+    if (sync_.MayAdvanceTo(next_ns)) return true;
     const ros::WallTime start = ros::WallTime::now();
-    for (std::vector<int> lagging = sync_.Lagging(sim_->stepCount() + 1);
-         !lagging.empty() && ros::ok(); lagging = sync_.Lagging(sim_->stepCount() + 1)) {
-      if ((ros::WallTime::now() - start).toSec() > sync_timeout_s_) {
-        for (const int i : lagging) {
-          sync_.Drop(i);
-          ROS_WARN("simulator: robot_%d sent no cmd_vel for %.1f s (wall): not waiting for it "
-                   "until it does",
-                   i, sync_timeout_s_);
-        }
-        return;
-      }
+    while (!sync_.MayAdvanceTo(next_ns) && ros::ok() && !paused_) {
+      for (const std::string& node : sync_.DropSilent(next_ns, ros::WallTime::now().toSec()))
+        ROS_WARN("simulator: lockstep: %s made no progress for %.1f s (wall) at %.3f s (sim): "
+                 "not waiting for it until it reports again",
+                 node.c_str(), sync_.options().timeout_s, sim_->time_s());
       queue->callAvailable(ros::WallDuration(0.001));
     }
+    waited_s_ += (ros::WallTime::now() - start).toSec();
+    if (sim_->time_s() >= next_wait_report_s_) {
+      ROS_INFO("simulator: lockstep: at %.0f s (sim) waited %.1f s (wall) for the nodes so far, "
+               "%zu nodes in step", sim_->time_s(), waited_s_, sync_.ActiveCount());
+      next_wait_report_s_ = sim_->time_s() + 60.0;
+    }
+    return !paused_;
   }
 
   void StepOnce() {
@@ -308,8 +344,7 @@ class SimulatorNode {
     return true;
   }
   bool OnReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
-    sim_->Reset();
-    sync_.Clear();
+    sim_->Reset();  // the clock keeps running: the lockstep goes on
     ROS_INFO("simulator: reset to the start poses");
     return true;
   }
@@ -331,11 +366,13 @@ class SimulatorNode {
   const double speed_;
   bool paused_;
   const uint64_t step_ns_;
-  CommandSync sync_;
-  const double sync_timeout_s_;
+  const bool lockstep_;
+  ProgressSync sync_;
+  double waited_s_ = 0.0, next_wait_report_s_ = 60.0;
   ros::Publisher clock_pub_, map_pub_, starts_pub_;
   std::vector<Publishers> publishers_;
   std::vector<ros::Subscriber> cmd_subs_;
+  ros::Subscriber progress_sub_;
   std::vector<ros::ServiceServer> services_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;

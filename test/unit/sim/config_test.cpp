@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../../../src/sim/node_constants.h"
+#include "coop_explore/sim/progress_sync.h"
 #include "coop_explore/sim/simulator.h"
 
 namespace coop_explore {
@@ -30,7 +31,14 @@ TEST(SimulatorConfig, ShippedFileHasOnlyKnownParametersWithValidValues) {
   const SimulatorOptions defaults;
   EXPECT_EQ(options.step_s, defaults.step_s);
   EXPECT_EQ(options.odom_rate_hz, defaults.odom_rate_hz);
-  EXPECT_EQ(config["sync_lag_s"].as<double>(), 0.25);
+  ProgressSyncOptions sync;
+  sync.lag_s = config["lockstep_lag_s"].as<double>();
+  sync.timeout_s = config["lockstep_timeout_s"].as<double>();
+  EXPECT_THAT(sync.Validate(), ::testing::IsEmpty());
+  EXPECT_EQ(sync.lag_s, ProgressSyncOptions().lag_s);
+  EXPECT_EQ(sync.timeout_s, ProgressSyncOptions().timeout_s);
+  // a scan waits up to one odometry period for its tf: the lag must cover it
+  EXPECT_GE(sync.lag_s, 1.0 / options.odom_rate_hz);
   const std::string model = config["robot_model"].as<std::string>();
   EXPECT_TRUE(model.empty() || RobotModel::Preset(model)) << model;
 }
