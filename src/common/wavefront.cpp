@@ -23,7 +23,7 @@ static_assert((kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2
 
 }  // namespace
 
-Wavefront::Wavefront() : ring_(kRingSize) {
+Wavefront::Wavefront() : ring_(kRingSize), ring_size_(kRingSize, 0) {
   for (uint16_t p = 0; p < straight_cost_.size(); ++p) {
     straight_cost_[p] = WavefrontStepCost(kStraightStep, p);
     diagonal_cost_[p] = WavefrontStepCost(kDiagonalStep, p);
@@ -58,7 +58,14 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
                         WavefrontResult* result) {
   const size_t n = graph_.size();
   result->geometry = geometry_;
-  result->cost.assign(n, kUnreached);
+  // Blocked cells start at cost 0 so that no relaxation ever improves them (no branch on
+  // blockedness in the inner loop); they are set back to kUnreached at the end.
+  result->cost.resize(n);
+  {
+    uint32_t* const cost = result->cost.data();
+    const uint16_t* const graph = graph_.data();
+    for (size_t i = 0; i < n; ++i) cost[i] = graph[i] == kBlocked ? 0 : kUnreached;
+  }
   result->label.assign(n, -1);
   if (options.record_parents)
     result->parent.assign(n, -1);
@@ -74,43 +81,52 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
       continue;
     starts_.push_back({s.initial_cost, static_cast<int32_t>(i), s.cell, s.label});
   }
-  if (starts_.empty()) return;
-  std::sort(starts_.begin(), starts_.end(), [](const Start& a, const Start& b) {
-    return a.cost != b.cost ? a.cost < b.cost : a.position < b.position;
-  });
-
-  settle_remaining_ = 0;
-  for (const int cell : options.settle_cells)
-    if (cell >= 0 && static_cast<size_t>(cell) < n && graph_[cell] != kBlocked &&
-        !settle_mark_[cell]) {
-      settle_mark_[cell] = 1;
-      ++settle_remaining_;
-    }
-  stop_at_once_ = !options.settle_cells.empty() && settle_remaining_ == 0;
-
   const bool multi = starts_.size() > 1;
-  if (multi)
-    options.record_parents ? run<true, true>(options, result) : run<true, false>(options, result);
-  else
-    options.record_parents ? run<false, true>(options, result) : run<false, false>(options, result);
+  if (!starts_.empty()) {
+    std::sort(starts_.begin(), starts_.end(), [](const Start& a, const Start& b) {
+      return a.cost != b.cost ? a.cost < b.cost : a.position < b.position;
+    });
+    settle_remaining_ = 0;
+    for (const int cell : options.settle_cells)
+      if (cell >= 0 && static_cast<size_t>(cell) < n && graph_[cell] != kBlocked &&
+          !settle_mark_[cell]) {
+        settle_mark_[cell] = 1;
+        ++settle_remaining_;
+      }
+    stop_at_once_ = !options.settle_cells.empty() && settle_remaining_ == 0;
+    if (multi)
+      options.record_parents ? run<true, true>(options, result) : run<true, false>(options, result);
+    else
+      options.record_parents ? run<false, true>(options, result) : run<false, false>(options, result);
+    for (const int cell : options.settle_cells)
+      if (cell >= 0 && static_cast<size_t>(cell) < n) settle_mark_[cell] = 0;
+  }
 
-  for (const int cell : options.settle_cells)
-    if (cell >= 0 && static_cast<size_t>(cell) < n) settle_mark_[cell] = 0;
-  if (multi)  // the wave ran on source positions: back to the sources' labels
-    for (int32_t& l : result->label)
-      if (l >= 0) l = sources[static_cast<size_t>(l)].label;
+  uint32_t* const cost = result->cost.data();
+  int32_t* const label = result->label.data();
+  const uint16_t* const graph = graph_.data();
+  if (multi) {  // the wave ran on source positions: back to the sources' labels
+    for (size_t i = 0; i < n; ++i) {
+      if (graph[i] == kBlocked) cost[i] = kUnreached;
+      if (label[i] >= 0) label[i] = sources[static_cast<size_t>(label[i])].label;
+    }
+  } else {  // one source: its label wherever it arrived (not written while running)
+    const int32_t l = starts_.empty() ? -1 : starts_.front().label;
+    for (size_t i = 0; i < n; ++i) {
+      cost[i] = graph[i] == kBlocked ? kUnreached : cost[i];
+      label[i] = cost[i] != kUnreached ? l : -1;
+    }
+  }
 }
 
-void Wavefront::sortBucket(uint32_t base, std::vector<Entry>* entries) {
+void Wavefront::sortBucket(uint32_t base, Entry* begin, size_t m) {
   const auto by_cost_then_cell = [](const Entry& a, const Entry& b) {
     return a.cost != b.cost ? a.cost < b.cost : a.cell < b.cell;
   };
-  const auto insertion_sort = [&](Entry* begin, Entry* end) {
-    for (Entry* i = begin + 1; i < end; ++i)
-      for (Entry* j = i; j > begin && by_cost_then_cell(*j, *(j - 1)); --j) std::swap(*j, *(j - 1));
+  const auto insertion_sort = [&](Entry* first, Entry* last) {
+    for (Entry* i = first + 1; i < last; ++i)
+      for (Entry* j = i; j > first && by_cost_then_cell(*j, *(j - 1)); --j) std::swap(*j, *(j - 1));
   };
-  Entry* const begin = entries->data();
-  const size_t m = entries->size();
   if (m <= 32) {
     insertion_sort(begin, begin + m);
     return;
@@ -130,14 +146,15 @@ void Wavefront::sortBucket(uint32_t base, std::vector<Entry>* entries) {
       std::sort(sorted_.begin() + i, sorted_.begin() + j, by_cost_then_cell);
     i = j;
   }
-  entries->swap(sorted_);
+  std::copy(sorted_.begin(), sorted_.end(), begin);
 }
 
 template <bool kMulti, bool kParents>
 void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   const int width = geometry_.width;
   uint32_t* const cost = result->cost.data();
-  // Multi-source: the source's position in the list while running (it decides ties).
+  // Multi-source: the source's position in the list while running (it decides ties). One
+  // source: not written here (compute() fills it).
   int32_t* const label = result->label.data();
   int32_t* const parent = kParents ? result->parent.data() : nullptr;
   std::vector<int>* const order = options.record_order ? &result->order : nullptr;
@@ -147,20 +164,34 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   const uint32_t max_cost = options.max_cost;
   const int stop_cell = options.stop_cell;
   size_t pending = 0;
+  std::vector<Entry>* const ring = ring_.data();
+  uint32_t* const ring_size = ring_size_.data();
 
-  const auto push = [&](uint32_t c, int cell) {
-    ring_[(c / kStraightStep) & kRingMask].push_back({c, cell});
-    ++pending;
+  // Appends (c, cell) to its bucket; counted only if `keep` (branch-free for the plain wave).
+  const auto push = [&](uint32_t c, int cell, bool keep) {
+    const size_t b = (c / kStraightStep) & kRingMask;
+    std::vector<Entry>& bucket = ring[b];
+    if (ring_size[b] == bucket.size()) bucket.resize(2 * bucket.size() + 64);
+    bucket[ring_size[b]] = {c, cell};
+    ring_size[b] += keep;
+    pending += keep;
   };
-  // `owner`: the label (one source) or the source position (several) of the wave arriving.
+  // `owner`: the source position of the wave arriving (several sources).
   const auto relax = [&](int next, uint32_t candidate, int cell, int32_t owner) {
     uint32_t& t = cost[next];
+    if (!kMulti && !kParents) {
+      if (candidate < t) {
+        t = candidate;
+        push(candidate, next, true);
+      }
+      return;
+    }
     if (candidate < t) {
       t = candidate;
-      label[next] = owner;
+      if (kMulti) label[next] = owner;
       if (kParents) parent[next] = cell;
-      push(candidate, next);
-    } else if ((kMulti || kParents) && candidate == t) {
+      push(candidate, next, true);
+    } else if (candidate == t && t != kUnreached) {
       // `next` lies in a later bucket, so it is not settled yet: the order-free tie rules.
       if (kMulti && owner < label[next]) {
         label[next] = owner;
@@ -172,14 +203,13 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   };
   const auto feed = [&](const Start& s) {
     uint32_t& t = cost[s.cell];
-    const int32_t owner = kMulti ? s.position : s.label;
     if (s.cost < t) {
       t = s.cost;
-      label[s.cell] = owner;
+      if (kMulti) label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
-      push(s.cost, s.cell);
-    } else if (kMulti && s.cost == t && owner < label[s.cell]) {
-      label[s.cell] = owner;
+      push(s.cost, s.cell, true);
+    } else if (kMulti && s.cost == t && s.position < label[s.cell]) {
+      label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
     }
   };
@@ -188,7 +218,8 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   uint32_t bucket = starts_.front().cost / kStraightStep;
   bool stop = false, bounded = false;
   while (true) {
-    while (next_start < starts_.size() && starts_[next_start].cost / kStraightStep <= bucket + kFeedAhead)
+    while (next_start < starts_.size() &&
+           starts_[next_start].cost / kStraightStep <= bucket + kFeedAhead)
       feed(starts_[next_start++]);
     if (pending == 0) {
       if (next_start == starts_.size()) break;
@@ -199,16 +230,18 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       bounded = true;
       break;
     }
-    std::vector<Entry>& entries = ring_[bucket & kRingMask];
-    if (order != nullptr && entries.size() > 1) sortBucket(bucket * kStraightStep, &entries);
-    // Relaxations from this bucket land in later ones: `entries` does not grow meanwhile.
-    for (size_t i = 0; i < entries.size(); ++i) {
-      const Entry e = entries[i];
+    const size_t slot = bucket & kRingMask;
+    const size_t count = ring_size[slot];
+    if (order != nullptr && count > 1) sortBucket(bucket * kStraightStep, ring[slot].data(), count);
+    // Relaxations from this bucket land in later ones, so its count does not change meanwhile
+    // (uncounted writes may still land here and even grow the vector: index it afresh).
+    for (size_t i = 0; i < count; ++i) {
+      const Entry e = ring[slot][i];
       const int c = e.cell;
       if (cost[c] != e.cost) continue;  // stale: improved since
       if (e.cost > max_cost) {          // not settled
         cost[c] = kUnreached;
-        label[c] = -1;
+        if (kMulti) label[c] = -1;
         if (kParents) parent[c] = -1;
         bounded = true;
         continue;
@@ -220,69 +253,65 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
         if (--settle_remaining_ == 0) stop = true;
       }
       const uint32_t here = e.cost;
-      const int32_t owner = label[c];
-      const uint16_t self = graph[c];
+      const int32_t owner = kMulti ? label[c] : 0;
       uint16_t pe, pw, pn, ps;
-      bool oe, ow, on, os;
-      if (!(self & kBorderFlag)) {
+      if (!(graph[c] & kBorderFlag)) {
         pe = graph[c + 1];
         pw = graph[c - 1];
         pn = graph[c + width];
         ps = graph[c - width];
-        oe = pe != kBlocked;
-        ow = pw != kBlocked;
-        on = pn != kBlocked;
-        os = ps != kBlocked;
       } else {
         const int x = c % width, y = c / width;
-        const int height = geometry_.height;
         pe = x + 1 < width ? graph[c + 1] : kBlocked;
         pw = x > 0 ? graph[c - 1] : kBlocked;
-        pn = y + 1 < height ? graph[c + width] : kBlocked;
+        pn = y + 1 < geometry_.height ? graph[c + width] : kBlocked;
         ps = y > 0 ? graph[c - width] : kBlocked;
-        oe = pe != kBlocked;
-        ow = pw != kBlocked;
-        on = pn != kBlocked;
-        os = ps != kBlocked;
+        if (pe == kBlocked && pw == kBlocked && pn == kBlocked && ps == kBlocked) continue;
+        // Outside the grid there is no cell to relax: only passable axis neighbours are inside.
+        if (pe != kBlocked) relax(c + 1, here + straight[pe & kPenaltyMask], c, owner);
+        if (pw != kBlocked) relax(c - 1, here + straight[pw & kPenaltyMask], c, owner);
+        if (pn != kBlocked) relax(c + width, here + straight[pn & kPenaltyMask], c, owner);
+        if (ps != kBlocked) relax(c - width, here + straight[ps & kPenaltyMask], c, owner);
+        if (pe != kBlocked && pn != kBlocked)
+          relax(c + width + 1, here + diagonal[graph[c + width + 1] & kPenaltyMask], c, owner);
+        if (pe != kBlocked && ps != kBlocked)
+          relax(c - width + 1, here + diagonal[graph[c - width + 1] & kPenaltyMask], c, owner);
+        if (pw != kBlocked && pn != kBlocked)
+          relax(c + width - 1, here + diagonal[graph[c + width - 1] & kPenaltyMask], c, owner);
+        if (pw != kBlocked && ps != kBlocked)
+          relax(c - width - 1, here + diagonal[graph[c - width - 1] & kPenaltyMask], c, owner);
+        continue;
       }
-      if (oe) relax(c + 1, here + straight[pe & kPenaltyMask], c, owner);
-      if (ow) relax(c - 1, here + straight[pw & kPenaltyMask], c, owner);
-      if (on) relax(c + width, here + straight[pn & kPenaltyMask], c, owner);
-      if (os) relax(c - width, here + straight[ps & kPenaltyMask], c, owner);
-      // A diagonal needs both axis neighbours passable (no corner cutting), which also puts it
-      // inside the grid.
-      if (oe && on) {
-        const uint16_t p = graph[c + width + 1];
-        if (p != kBlocked) relax(c + width + 1, here + diagonal[p & kPenaltyMask], c, owner);
-      }
-      if (oe && os) {
-        const uint16_t p = graph[c - width + 1];
-        if (p != kBlocked) relax(c - width + 1, here + diagonal[p & kPenaltyMask], c, owner);
-      }
-      if (ow && on) {
-        const uint16_t p = graph[c + width - 1];
-        if (p != kBlocked) relax(c + width - 1, here + diagonal[p & kPenaltyMask], c, owner);
-      }
-      if (ow && os) {
-        const uint16_t p = graph[c - width - 1];
-        if (p != kBlocked) relax(c - width - 1, here + diagonal[p & kPenaltyMask], c, owner);
-      }
+      // Interior: no branch on blockedness. A blocked cell holds cost 0 (never improved); a
+      // diagonal past a blocked corner gets candidate kUnreached (never an improvement).
+      const uint32_t be = pe == kBlocked ? kUnreached : 0, bw = pw == kBlocked ? kUnreached : 0;
+      const uint32_t bn = pn == kBlocked ? kUnreached : 0, bs = ps == kBlocked ? kUnreached : 0;
+      relax(c + 1, here + straight[pe & kPenaltyMask], c, owner);
+      relax(c - 1, here + straight[pw & kPenaltyMask], c, owner);
+      relax(c + width, here + straight[pn & kPenaltyMask], c, owner);
+      relax(c - width, here + straight[ps & kPenaltyMask], c, owner);
+      relax(c + width + 1, (here + diagonal[graph[c + width + 1] & kPenaltyMask]) | be | bn, c, owner);
+      relax(c - width + 1, (here + diagonal[graph[c - width + 1] & kPenaltyMask]) | be | bs, c, owner);
+      relax(c + width - 1, (here + diagonal[graph[c + width - 1] & kPenaltyMask]) | bw | bn, c, owner);
+      relax(c - width - 1, (here + diagonal[graph[c - width - 1] & kPenaltyMask]) | bw | bs, c, owner);
     }
-    pending -= entries.size();
-    entries.clear();
+    pending -= count;
+    ring_size[slot] = 0;
     if (stop || stop_at_once_) break;
     ++bucket;
   }
   if (pending > 0 || bounded) {
     // Stopped early: the cells still queued hold tentative values; only settled cells count.
-    for (std::vector<Entry>& entries : ring_) {
-      for (const Entry& e : entries)
+    for (size_t b = 0; b < kRingSize; ++b) {
+      for (size_t i = 0; i < ring_size[b]; ++i) {
+        const Entry& e = ring[b][i];
         if (cost[e.cell] == e.cost) {
           cost[e.cell] = kUnreached;
-          label[e.cell] = -1;
+          if (kMulti) label[e.cell] = -1;
           if (kParents) parent[e.cell] = -1;
         }
-      entries.clear();
+      }
+      ring_size[b] = 0;
     }
   }
 }

@@ -2,7 +2,9 @@
 // (worlds/moon.*, 0.05 m cells; a synthetic cluttered 80 m x 80 m map if it is missing), on
 // partially explored maps. Per strategy: input_ms = BuildStrategyInput with the waves the
 // strategy needs (own wave + frontier search + its extra waves), decide_ms = decide() on that
-// input, total_ms = both (what the exploration loop spends per decision). Median of 5 runs.
+// input, total_ms = both (what the exploration loop spends per decision), with one
+// StrategyWorkspace reused across the runs as the exploration loop reuses it; total_cpu_ms = the
+// process CPU time of the same (what it costs on one core, whatever else runs). Median of 5 runs.
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -175,10 +177,11 @@ int main() {
     }
     std::vector<double> search_ms, search_cpu_ms;
     StrategyInput plain;
+    StrategyWorkspace workspace;
     for (int run = 0; run < kRuns; ++run) {
       const double c0 = CpuMs();
       const auto t0 = std::chrono::steady_clock::now();
-      plain = BuildStrategyInput(costmap, 0, poses[0], team, 0.0, {}, options);
+      plain = BuildStrategyInput(costmap, 0, poses[0], team, 0.0, {}, options, {}, &workspace);
       search_ms.push_back(Ms(t0));
       search_cpu_ms.push_back(CpuMs() - c0);
     }
@@ -201,11 +204,12 @@ int main() {
       strategy->configure(StrategyOptions());
       std::vector<double> input_ms, decide_ms, total_ms, cpu_ms;
       StrategyDecision decision;
+      StrategyWorkspace workspace;
       for (int run = 0; run < kRuns; ++run) {
         const double c0 = CpuMs();
         const auto t0 = std::chrono::steady_clock::now();
-        const StrategyInput input =
-            BuildStrategyInput(costmap, 0, poses[0], team, 0.0, strategy->needs(), options);
+        const StrategyInput input = BuildStrategyInput(costmap, 0, poses[0], team, 0.0,
+                                                       strategy->needs(), options, {}, &workspace);
         const double built = Ms(t0);
         const auto t1 = std::chrono::steady_clock::now();
         decision = strategy->decide(input);
@@ -217,9 +221,11 @@ int main() {
       }
       static const char* kKinds[] = {"target", "wait", "finished", "failed"};
       std::printf("%s{\"name\": \"%s\", \"input_ms\": %.1f, \"decide_ms\": %.2f, "
-                  "\"total_ms\": %.1f, \"total_cpu_ms\": %.1f, \"decision\": \"%s\"}",
+                  "\"total_ms\": %.1f, \"total_cpu_ms\": %.1f, \"decision\": \"%s\", "
+                  "\"target_cell\": %d}",
                   first ? "" : ", ", name.c_str(), Median(input_ms), Median(decide_ms),
-                  Median(total_ms), Median(cpu_ms), kKinds[static_cast<int>(decision.kind)]);
+                  Median(total_ms), Median(cpu_ms), kKinds[static_cast<int>(decision.kind)],
+                  decision.target_cell);
       first = false;
     }
     std::printf("]}");

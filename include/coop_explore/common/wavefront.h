@@ -113,7 +113,7 @@ class Wavefront {
     int32_t cell;
   };
   // Sorts one bucket's entries (costs in [base, base + kStraightStep)) by cost, then cell.
-  void sortBucket(uint32_t base, std::vector<Entry>* entries);
+  void sortBucket(uint32_t base, Entry* begin, size_t count);
   template <bool kMulti, bool kParents>
   void run(const WavefrontOptions& options, WavefrontResult* result);
 
@@ -122,7 +122,8 @@ class Wavefront {
   std::vector<uint16_t> graph_;
   std::array<uint32_t, 1024> straight_cost_{};
   std::array<uint32_t, 1024> diagonal_cost_{};
-  std::vector<std::vector<Entry>> ring_;
+  std::vector<std::vector<Entry>> ring_;  // bucket storage (its size is the capacity)
+  std::vector<uint32_t> ring_size_;       // entries in use per bucket
   std::vector<Entry> sorted_;     // sortBucket's scratch
   std::vector<uint32_t> count_;   // sortBucket's scratch
   std::vector<uint8_t> settle_mark_;  // 1 on settle_cells not yet settled (all 0 between runs)
