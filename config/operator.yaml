@@ -18,6 +18,8 @@ local_map_size_m: 6.0                 # side of the square window
 local_map_resolution_m: 0.05          # cell side
 local_map_recenter_distance_m: 0.25   # window moves when the robot is this far off-centre
 local_map_clear_on_no_return: true    # +inf beams clear their ray up to range_max
+local_map_moving_hold_scans: 10       # a return out of free space (no static cell next to it) is a
+                                      # moving obstacle for this many scans (0: no tracking)
 
 # Candidate arcs and their precomputed collision lookup.
 arc_count: 72                         # directions around the (velocity, turn) square, multiple of 4
@@ -27,6 +29,7 @@ table_resolution_m: 0.02              # lookup cell side (its half-diagonal is a
 sample_step_m: 0.01                   # sweep sampling (half of it is added to the footprint)
 safety_margin_m: 0.02                 # clearance kept to every obstacle cell
 selection_margin_m: 0.03              # extra clearance needed to switch to another arc (hysteresis)
+moving_obstacle_margin_m: 0.15        # extra clearance to moving cells (other robots, people)
 
 # Speed selection.
 control_period_s: 0.1                 # time between steps (the scan period)
@@ -37,6 +40,7 @@ min_slow_fraction: 0.05               # ... proportionally, down to this fractio
 weight_closeness: 1.0                 # score: squared distance to the requested (velocity, turn)
 weight_safety: 0.3                    # score: unused fraction of the lookahead, times the scale
 weight_continuity: 0.05               # score: direction change from the last command (/ pi)
+weight_keep_right: 0.1                # score: turning further left than asked (head-on: both pass right)
 
 # Stuck detection and escape.
 stuck_time_s: 3.0                     # asked to move, no progress this long: stuck

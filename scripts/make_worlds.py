@@ -62,6 +62,19 @@ class Canvas:
         return patch.size > 0 and bool((patch == FREE).all())
 
 
+def place_through_door(room, rooms_above, door, u, clearance=0.6):
+    """The x of a door between `room` and the rooms above it, at fraction `u` of the admissible
+    span: both rooms' side walls at least `clearance` from the door (a wall ending in a door
+    leaves no way through for a 0.5 m wide robot). Falls back to the room alone if none fits."""
+    lo, hi = room[0] + 0.3, room[1] - 0.3 - door
+    for ax0, ax1 in rooms_above:
+        a_lo, a_hi = max(lo, ax0 + clearance), min(hi, ax1 - clearance - door)
+        if a_lo <= a_hi:
+            lo, hi = a_lo, a_hi
+            break
+    return lo + u * (hi - lo)
+
+
 def hospital(rng, size_x, size_y, res):
     """Two long corridors, rows of rooms with narrow doors, few connections (one at the east end,
     one through a room in the middle). Starts: the west end of the south corridor."""
@@ -83,7 +96,8 @@ def hospital(rng, size_x, size_y, res):
         (mid + 0.5 * t, yb - t, +1),
         (yb + cw + t, size_y - t, -1),
     ]
-    through_x = None
+    through_u = None      # where the middle connection goes, drawn in band 1, placed after band 2
+    rooms_of_band = []
     for index, (y0, y1, side) in enumerate(bands):
         x = x_begin
         limit = connector_x0 - t if index in (1, 2) else x_end
@@ -100,8 +114,10 @@ def hospital(rng, size_x, size_y, res):
             wy0, wy1 = (y1, y1 + t) if side > 0 else (y0 - t, y0)
             c.rect(dx, wy0, dx + door, wy1, FREE)
             if index == 1 and room_index == len(rooms) // 2:
-                through_x = rng.uniform(rx0 + 0.3, rx1 - 0.3 - door)
-    if through_x is not None:  # the middle connection: a door between back-to-back rooms
+                through_u = (room_index, rng.uniform(0.0, 1.0))
+        rooms_of_band.append(rooms)
+    if through_u is not None:  # the middle connection: a door between back-to-back rooms
+        through_x = place_through_door(rooms_of_band[1][through_u[0]], rooms_of_band[2], door, *through_u[1:])
         c.rect(through_x, mid - 0.5 * t, through_x + door, mid + 0.5 * t, FREE)
     # a few obstacles in the rooms (beds, cabinets), kept off the doors
     for _ in range(int(size_x * size_y / 40)):

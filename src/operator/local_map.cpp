@@ -25,6 +25,22 @@ cv::Point ToCvCell(const GridGeometry& g, const Eigen::Vector2d& p) {
   return {static_cast<int>(std::floor(fx)), static_cast<int>(std::floor(fy))};
 }
 
+// `grid` moved to the window `moved`, `shift` cells off: what leaves it is forgotten, what enters
+// it is `fill`.
+template <typename T>
+Grid<T> Shifted(const Grid<T>& grid, const GridGeometry& moved, int shift_x, int shift_y, T fill) {
+  const GridGeometry& g = grid.geometry;
+  Grid<T> next(moved, fill);
+  for (int cy = 0; cy < moved.height; ++cy) {
+    const int oy = cy + shift_y;
+    if (oy < 0 || oy >= g.height) continue;
+    const int x0 = std::max(0, -shift_x), x1 = std::min(moved.width, g.width - shift_x);
+    if (x0 >= x1) continue;
+    std::copy(&grid.at(x0 + shift_x, oy), &grid.at(x0 + shift_x, oy) + (x1 - x0), &next.at(x0, cy));
+  }
+  return next;
+}
+
 }  // namespace
 
 std::vector<std::string> LocalMapOptions::Validate() const {
@@ -36,6 +52,8 @@ std::vector<std::string> LocalMapOptions::Validate() const {
     problems.push_back("local_map_size_m / local_map_resolution_m must be in [10, 4000] cells");
   if (!(recenter_distance_m >= 0.0) || !(recenter_distance_m < 0.25 * size_m))
     problems.push_back("local_map_recenter_distance_m must be in [0, local_map_size_m / 4)");
+  if (moving_hold_scans < 0 || moving_hold_scans > 1000)
+    problems.push_back("local_map_moving_hold_scans must be in [0, 1000]");
   return problems;
 }
 
@@ -45,6 +63,7 @@ LocalMap::LocalMap(const LocalMapOptions& options) : options_(options) {
   g.width = g.height = static_cast<int>(std::lround(options.size_m / options.resolution_m));
   g.origin = SnappedOrigin(Eigen::Vector2d::Zero(), g);
   cells_ = Grid<uint8_t>(g, kUnknownCell);
+  moving_until_ = Grid<uint32_t>(g, 0);
 }
 
 void LocalMap::Follow(const Eigen::Vector2d& position) {
@@ -58,16 +77,8 @@ void LocalMap::Follow(const Eigen::Vector2d& position) {
   moved.origin = SnappedOrigin(position, g);
   const int shift_x = static_cast<int>(std::lround((moved.origin.x() - g.origin.x()) / g.resolution_m));
   const int shift_y = static_cast<int>(std::lround((moved.origin.y() - g.origin.y()) / g.resolution_m));
-  Grid<uint8_t> next(moved, kUnknownCell);
-  for (int cy = 0; cy < moved.height; ++cy) {
-    const int oy = cy + shift_y;
-    if (oy < 0 || oy >= g.height) continue;
-    const int x0 = std::max(0, -shift_x), x1 = std::min(moved.width, g.width - shift_x);
-    if (x0 >= x1) continue;
-    std::copy(&cells_.at(x0 + shift_x, oy), &cells_.at(x0 + shift_x, oy) + (x1 - x0),
-              &next.at(x0, cy));
-  }
-  cells_ = std::move(next);
+  cells_ = Shifted(cells_, moved, shift_x, shift_y, uint8_t{kUnknownCell});
+  moving_until_ = Shifted(moving_until_, moved, shift_x, shift_y, uint32_t{0});
 }
 
 ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_pose) {
@@ -76,6 +87,8 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
   cv::Mat image(g.height, g.width, CV_8UC1, cells_.cells.data());
   const cv::Point origin_cell = ToCvCell(g, sensor_pose.translation());
   hit_cells_.clear();
+  if (options_.moving_hold_scans > 0) previous_ = cells_;
+  ++scans_;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     const bool no_return = r >= scan.range_max_m;  // includes +inf
@@ -103,17 +116,48 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
       **it = kFreeCell;
     }
   }
-  for (const int index : hit_cells_) cells_.cells[static_cast<size_t>(index)] = kOccupiedCell;
+  for (const int index : hit_cells_) {
+    if (options_.moving_hold_scans > 0 && cells_.cells[static_cast<size_t>(index)] != kOccupiedCell)
+      FlagIfMoving(index);
+    cells_.cells[static_cast<size_t>(index)] = kOccupiedCell;
+  }
   return result;
 }
 
-void LocalMap::Clear() { std::fill(cells_.cells.begin(), cells_.cells.end(), kUnknownCell); }
+void LocalMap::FlagIfMoving(int index) {
+  const GridGeometry& g = cells_.geometry;
+  if (previous_.cells[static_cast<size_t>(index)] != kFreeCell) return;  // unknown: first sight
+  const int cx = index % g.width, cy = index / g.width;
+  // Next to a static occupied cell: a static surface seen one cell off (range noise, grazing
+  // rays). Next to moving cells only, or in free space: the obstacle moved here.
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      if ((dx == 0 && dy == 0) || !g.contains(cx + dx, cy + dy)) continue;
+      if (previous_.at(cx + dx, cy + dy) == kOccupiedCell && moving_until_.at(cx + dx, cy + dy) + 1 <= scans_)
+        return;
+    }
+  moving_until_.cells[static_cast<size_t>(index)] = scans_ + static_cast<uint32_t>(options_.moving_hold_scans);
+}
+
+void LocalMap::Clear() {
+  std::fill(cells_.cells.begin(), cells_.cells.end(), kUnknownCell);
+  std::fill(moving_until_.cells.begin(), moving_until_.cells.end(), 0u);
+}
 
 std::vector<Eigen::Vector2d> LocalMap::OccupiedCentres() const {
   std::vector<Eigen::Vector2d> centres;
   const GridGeometry& g = cells_.geometry;
   for (int i = 0; i < g.size(); ++i)
     if (cells_.cells[static_cast<size_t>(i)] == kOccupiedCell) centres.push_back(g.indexToWorld(i));
+  return centres;
+}
+
+std::vector<Eigen::Vector2d> LocalMap::MovingCentres() const {
+  std::vector<Eigen::Vector2d> centres;
+  const GridGeometry& g = cells_.geometry;
+  for (int i = 0; i < g.size(); ++i)
+    if (cells_.cells[static_cast<size_t>(i)] == kOccupiedCell && moving_until_.cells[static_cast<size_t>(i)] > scans_)
+      centres.push_back(g.indexToWorld(i));
   return centres;
 }
 

@@ -45,6 +45,8 @@ std::vector<std::string> OperatorOptions::Validate() const {
   RequireRange(weight_closeness, 1e-6, 1e6, "weight_closeness", &problems);
   RequireRange(weight_safety, 0.0, 1e6, "weight_safety", &problems);
   RequireRange(weight_continuity, 0.0, 1e6, "weight_continuity", &problems);
+  RequireRange(weight_keep_right, 0.0, 1e6, "weight_keep_right", &problems);
+  RequireRange(moving_obstacle_margin_m, 0.0, 1.0, "moving_obstacle_margin_m", &problems);
   RequireRange(stuck_time_s, 0.1, 1e4, "stuck_time_s", &problems);
   RequireRange(progress_distance_m, 1e-3, 10.0, "progress_distance_m", &problems);
   RequireRange(progress_angle_rad, 1e-3, M_PI, "progress_angle_rad", &problems);
@@ -229,7 +231,19 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   band_points_.clear();
   far_points_.clear();
   touching_.clear();
-  for (const Eigen::Vector2d& centre : local_map_.OccupiedCentres()) {
+  // Moving cells are grown by moving_obstacle_margin_m (a ring of points around each): the
+  // arcs are checked against a static world, and whatever moves there may come closer.
+  obstacles_ = local_map_.OccupiedCentres();
+  if (options_.moving_obstacle_margin_m > 0.0) {
+    constexpr int kRing = 8;
+    for (const Eigen::Vector2d& centre : local_map_.MovingCentres())
+      for (int k = 0; k < kRing; ++k) {
+        const double angle = 2.0 * M_PI * k / kRing;
+        obstacles_.push_back(centre + options_.moving_obstacle_margin_m *
+                                          Eigen::Vector2d(std::cos(angle), std::sin(angle)));
+      }
+  }
+  for (const Eigen::Vector2d& centre : obstacles_) {
     const Eigen::Vector2d q = to_robot * centre;
     if (std::abs(q.x()) > reach || std::abs(q.y()) > reach) continue;
     const double distance = DistanceToFootprint(fp, Pose2D(), q);
@@ -315,6 +329,10 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     const double used = std::min(1.0, select_free_s_[static_cast<size_t>(a)] / arc.horizon_s);
     double cost = options_.weight_closeness * (target * direction - wanted).squaredNorm() +
                   weight_safety * target * (1.0 - used);
+    // Two robots dodging each other mirror-wise (one left, one right) stay in each other's way;
+    // a common rule (pass on the right) makes both dodge to their right.
+    if (!desired.stop_at_obstacles)
+      cost += options_.weight_keep_right * target * std::max(0.0, target * arc.turn - desired.turn);
     if (last_arc_ >= 0 && last_scale_ > 0.0)
       cost += options_.weight_continuity *
               std::abs(NormalizeAngle(arc.direction_rad - arcs[static_cast<size_t>(last_arc_)].direction_rad)) /

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Test helper standing in for the mappers in the navigator's rostests: republishes the
 simulator's ground-truth map (/sim/map, frame `world`) as every robot's `robot_<i>/map` (frame
-`map`, which coincides with `world` in simulation), latched, and publishes the static tf
-`map -> robot_<i>/odom` at each robot's start pose (odometry starts at identity there).
+`map`, which coincides with `world` in simulation), latched, and localizes each robot perfectly as
+a mapper would: `map -> robot_<i>/odom` = ground truth x (odom -> base_link)^-1 at the ground-truth
+stamp (with odometry noise on, a static start-pose transform would let the robot drift off its
+plan). Before the first ground truth, the start pose (odometry starts at identity there).
 Params: ~robots (int), ~starts ("x y yaw; ..." as the simulator's; empty: /sim/starts)."""
 
 import math
@@ -10,7 +12,7 @@ import math
 import rospy
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
-from nav_msgs.msg import OccupancyGrid
+from nav_msgs.msg import OccupancyGrid, Odometry
 
 
 def parse_starts(text):
@@ -46,8 +48,41 @@ def main():
         t.transform.rotation.z = math.sin(yaw / 2)
         t.transform.rotation.w = math.cos(yaw / 2)
         transforms.append(t)
-    broadcaster = tf2_ros.StaticTransformBroadcaster()
+    broadcaster = tf2_ros.TransformBroadcaster()
+    for t in transforms:
+        t.header.stamp = rospy.Time.now()
     broadcaster.sendTransform(transforms)
+    buffer = tf2_ros.Buffer(rospy.Duration(10.0))
+    tf2_ros.TransformListener(buffer)
+
+    def localize(msg, i):
+        try:
+            odom = buffer.lookup_transform("robot_%d/odom" % i, "robot_%d/base_link" % i,
+                                           msg.header.stamp, rospy.Duration(0.5))
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                tf2_ros.ConnectivityException) as e:
+            rospy.logwarn_throttle(5.0, "fake_mapper: robot %d: no odometry at %.2f s: %s",
+                                   i, msg.header.stamp.to_sec(), e)
+            return
+        p, q = msg.pose.pose.position, msg.pose.pose.orientation
+        truth = (p.x, p.y, 2.0 * math.atan2(q.z, q.w))
+        o = odom.transform
+        odom_pose = (o.translation.x, o.translation.y, 2.0 * math.atan2(o.rotation.z, o.rotation.w))
+        # map->odom = truth * odom^-1
+        yaw = truth[2] - odom_pose[2]
+        c, s_ = math.cos(yaw), math.sin(yaw)
+        t = TransformStamped()
+        t.header.stamp = msg.header.stamp
+        t.header.frame_id = "map"
+        t.child_frame_id = "robot_%d/odom" % i
+        t.transform.translation.x = truth[0] - (c * odom_pose[0] - s_ * odom_pose[1])
+        t.transform.translation.y = truth[1] - (s_ * odom_pose[0] + c * odom_pose[1])
+        t.transform.rotation.z = math.sin(yaw / 2)
+        t.transform.rotation.w = math.cos(yaw / 2)
+        broadcaster.sendTransform(t)
+
+    for i in range(robots):
+        rospy.Subscriber("/robot_%d/base_pose_ground_truth" % i, Odometry, localize, i, queue_size=5)
     pubs = [rospy.Publisher("/robot_%d/map" % i, OccupancyGrid, queue_size=1, latch=True)
             for i in range(robots)]
 

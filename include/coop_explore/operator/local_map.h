@@ -18,6 +18,10 @@ struct LocalMapOptions {
   double resolution_m = 0.05;        // cell side
   double recenter_distance_m = 0.25; // the window follows the robot once it is this far off-centre
   bool clear_on_no_return = true;    // +inf beams clear their whole ray (up to range_max)
+  // A return in a cell that the previous scans saw free, with no occupied cell next to it (or
+  // next to a moving cell), is a moving obstacle (another robot, a person); it stays "moving" for
+  // this many scans after it was last seen appearing (0: no tracking).
+  int moving_hold_scans = 10;
 
   std::vector<std::string> Validate() const;
 };
@@ -44,7 +48,9 @@ struct ScanInsertResult {
 // cells of its returns, so the latest scan is authoritative wherever it looked (moved obstacles
 // disappear at once, its own returns always stay) and earlier observations persist where it did
 // not look (beside and behind the robot). The window origin stays on a multiple of the resolution
-// so that cells keep their place in odom when it moves. Not thread-safe.
+// so that cells keep their place in odom when it moves. Cells where an obstacle appeared out of
+// free space (see LocalMapOptions::moving_hold_scans) are flagged moving: the operator keeps a
+// larger distance to them, since it cannot predict where they go. Not thread-safe.
 class LocalMap {
  public:
   enum Cell : uint8_t { kUnknownCell = 0, kFreeCell = 1, kOccupiedCell = 2 };
@@ -70,14 +76,26 @@ class LocalMap {
   const GridGeometry& geometry() const { return cells_.geometry; }
   // Centres (odom) of all occupied cells.
   std::vector<Eigen::Vector2d> OccupiedCentres() const;
+  // Centres (odom) of the occupied cells flagged moving (a subset of OccupiedCentres()).
+  std::vector<Eigen::Vector2d> MovingCentres() const;
+  bool isMoving(int cx, int cy) const {
+    return isOccupied(cx, cy) && moving_until_.at(cx, cy) > scans_;
+  }
   // Marks the cell holding `point` (odom) occupied, if it is inside the window (for tests and for
   // obstacles known from other sources).
   void MarkOccupied(const Eigen::Vector2d& point);
 
  private:
+  // Flags the cell just hit moving if the previous map saw it free and no static occupied cell is
+  // next to it.
+  void FlagIfMoving(int index);
+
   const LocalMapOptions options_;
   Grid<uint8_t> cells_;
-  std::vector<int> hit_cells_;  // scratch
+  Grid<uint32_t> moving_until_;  // scan count until which the cell counts as moving
+  uint32_t scans_ = 0;           // scans inserted
+  Grid<uint8_t> previous_;       // scratch: the cells before the current scan
+  std::vector<int> hit_cells_;   // scratch
 };
 
 }  // namespace op

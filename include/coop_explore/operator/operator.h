@@ -22,6 +22,8 @@ struct OperatorOptions {
   ArcTableOptions arcs;
   double safety_margin_m = 0.02;               // clearance kept to every obstacle cell
   double selection_margin_m = 0.03;            // extra clearance to switch to another arc
+  double moving_obstacle_margin_m = 0.15;      // extra clearance to cells flagged moving (another
+                                               // robot closing in at 0.75 m/s for 0.2 s)
   // Pioneer 3-AT firmware (ARIA) defaults, the same as the simulator's robot model.
   double max_linear_acceleration_mps2 = 0.3;
   double max_angular_acceleration_rps2 = 100.0 * M_PI / 180.0;
@@ -34,6 +36,8 @@ struct OperatorOptions {
   double weight_closeness = 1.0;               // score: squared distance to the request ...
   double weight_safety = 0.3;                  // ... plus unused fraction of the lookahead ...
   double weight_continuity = 0.05;             // ... plus direction change from the last command
+  double weight_keep_right = 0.1;              // ... plus turning further left than asked (avoid
+                                               // mode): robots meeting head-on both dodge right
   double stuck_time_s = 3.0;                   // asked to move but no progress this long: stuck
   double progress_distance_m = 0.05;           // progress: moved this far ...
   double progress_angle_rad = 0.15;            // ... or turned this much
@@ -155,8 +159,9 @@ class Operator {
   Pose2D progress_anchor_;
   double progress_anchor_s_ = -1.0;
 
-  // Scratch: obstacle cells in base_link (all; those in the selection band), free times per arc.
-  std::vector<Eigen::Vector2d> points_, band_points_, far_points_;
+  // Scratch: obstacle points in odom (cells, rings around moving cells); in base_link (all; those
+  // in the selection band), free times per arc.
+  std::vector<Eigen::Vector2d> obstacles_, points_, band_points_, far_points_;
   std::vector<std::pair<Eigen::Vector2d, double>> touching_;
   std::vector<double> free_time_s_, select_free_s_, band_free_s_;
 };

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -120,6 +121,44 @@ TEST(LocalMapOptionsTest, ValidateListsEveryProblem) {
   o.resolution_m = 0.0;
   o.recenter_distance_m = -1.0;
   EXPECT_EQ(o.Validate().size(), 3u);
+}
+
+// A static wall seen from a moving sensor with range noise never counts as moving; a box that
+// drives towards the sensor does, and stops counting moving_hold_scans after it stopped.
+TEST_F(LocalMapTest, FlagsObstaclesThatMoveOutOfFreeSpace) {
+  ASSERT_GT(options_.moving_hold_scans, 0);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  const std::vector<Segment> walls = {{{-3.0, 1.2}, {3.0, 1.2}}, {{-3.0, -1.2}, {3.0, -1.2}}};
+  for (int k = 0; k < 30; ++k) {
+    const Pose2D sensor{0.02 * k, 0.0, 0.01 * (k % 5)};
+    LaserScan2D scan = ScanWalls(sensor, walls, 361);
+    for (float& r : scan.ranges)
+      if (std::isfinite(r)) r += static_cast<float>(noise(rng));
+    map_.Follow(sensor.translation());
+    map_.Insert(scan, sensor);
+    ASSERT_TRUE(map_.MovingCentres().empty()) << "scan " << k;
+  }
+  // A 0.5 m box face approaching from x = 2.5 at 0.06 m per scan (0.6 m/s at 10 Hz).
+  const Pose2D sensor{0.6, 0.0, 0.0};
+  const auto box_at = [&](double x) {
+    std::vector<Segment> world = walls;
+    world.push_back({{x, -0.25}, {x, 0.25}});
+    return world;
+  };
+  double x = 2.5;
+  for (int k = 0; k < 12; ++k, x -= 0.06) map_.Insert(ScanWalls(sensor, box_at(x), 361), sensor);
+  const std::vector<Eigen::Vector2d> moving = map_.MovingCentres();
+  ASSERT_FALSE(moving.empty());
+  for (const Eigen::Vector2d& c : moving) {
+    // The box face, where it is and where it was (in its own shadow), not the walls.
+    EXPECT_GT(c.x(), x);
+    EXPECT_LT(c.x(), 2.55);
+    EXPECT_LT(std::abs(c.y()), 0.3);
+  }
+  for (int k = 0; k <= options_.moving_hold_scans; ++k) map_.Insert(ScanWalls(sensor, box_at(x), 361), sensor);
+  EXPECT_TRUE(map_.MovingCentres().empty());
+  EXPECT_FALSE(map_.OccupiedCentres().empty());
 }
 
 }  // namespace

@@ -204,6 +204,77 @@ TEST_F(OperatorTest, StuckClearsWhenTheRequestStops) {
   EXPECT_FALSE(stuck);  // stop mode: standing at the wall is what was asked for
 }
 
+// A post straight ahead, the request straight on: the mirror-symmetric choice goes right (the
+// rule that lets two robots meeting head-on pass each other).
+TEST_F(OperatorTest, DodgesAnObstacleStraightAheadToTheRight) {
+  const std::vector<Segment> post = {{{2.0, -0.1}, {2.0, 0.1}}, {{2.0, 0.1}, {2.2, 0.1}}, {{2.0, -0.1}, {2.2, -0.1}}};
+  double min_turn = 0.0, max_turn = 0.0;
+  for (const auto& d : Drive({1.0, 0.0, false}, 40, &post)) {
+    ASSERT_FALSE(TouchesMap(options_.arcs.footprint, base_.pose, op_->localMap(), 0.0));
+    min_turn = std::min(min_turn, d.command.angular_rps);
+    max_turn = std::max(max_turn, d.command.angular_rps);
+  }
+  EXPECT_LT(min_turn, -0.1);
+  EXPECT_LT(base_.pose.y, -0.2);  // passed on the right
+}
+
+// A robot-sized box that drove up to 0.9 m ahead: its cells are moving, so the operator counts
+// the extra margin from them (clearance, speed); the same box standing there all along is static.
+TEST_F(OperatorTest, KeepsMoreDistanceToMovingObstacles) {
+  const auto box_at = [](double x) {
+    return std::vector<Segment>{{{x, -0.25}, {x, 0.25}}, {{x, 0.25}, {x + 0.6, 0.25}}, {{x, -0.25}, {x + 0.6, -0.25}}};
+  };
+  const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
+  const double face = 0.313 + 0.9;
+  const auto decide = [&](bool moving) {
+    SetUp();
+    for (int k = 0; k < 15; ++k) {
+      const double x = moving ? std::max(face, face + 1.0 - 0.1 * k) : face;
+      op_->AddScan(ScanWalls(sensor, box_at(x), 361), sensor, base_.pose.translation());
+    }
+    return op_->Step(base_.pose, {1.0, 0.0, true}, now_, 0.0);
+  };
+  const OperatorDecision still = decide(false), moving = decide(true);
+  ASSERT_FALSE(op_->localMap().MovingCentres().empty());
+  EXPECT_NEAR(still.clearance_m, 0.9 - 0.025 * std::sqrt(2.0), 0.03);
+  EXPECT_NEAR(moving.clearance_m, still.clearance_m - options_.moving_obstacle_margin_m, 0.03);
+  EXPECT_LT(moving.free_time_s, still.free_time_s);
+}
+
+// A door of the hospital world (0.95 m in a 0.15 m wall) ahead, the request steering to a carrot
+// on the line through the door's centre as the navigator's follower does in narrow passages.
+// From a few start offsets the robot passes the door without touching it.
+TEST_F(OperatorTest, PassesANarrowDoor) {
+  const double wall_x = 1.5, thickness = 0.15, half_door = 0.475;
+  const std::vector<Segment> door = {
+      {{wall_x, half_door}, {wall_x, 3.0}},          {{wall_x, -half_door}, {wall_x, -3.0}},
+      {{wall_x + thickness, half_door}, {wall_x + thickness, 3.0}},
+      {{wall_x + thickness, -half_door}, {wall_x + thickness, -3.0}},
+      {{wall_x, half_door}, {wall_x + thickness, half_door}},
+      {{wall_x, -half_door}, {wall_x + thickness, -half_door}}};
+  for (const bool stop_mode : {false, true})
+  for (const Pose2D start : {Pose2D{0.0, 0.0, 0.0}, Pose2D{0.0, 0.08, 0.1}, Pose2D{0.0, -0.1, -0.15},
+                             Pose2D{-0.5, 0.2, 0.0}}) {
+    SetUp();
+    base_ = Base();
+    base_.pose = start;
+    double max_x = start.x;
+    for (int step = 0; step < 200 && base_.pose.x < wall_x + 1.2; ++step) {
+      const Eigen::Vector2d carrot(base_.pose.x + 0.35, 0.0);
+      const Eigen::Vector2d to = carrot - base_.pose.translation();
+      const double error = NormalizeAngle(std::atan2(to.y(), to.x()) - base_.pose.theta);
+      const DesiredMotion desired{std::abs(error) < 0.15 ? 0.5 : 0.0,
+                                  std::clamp(2.0 * error / (0.5 * M_PI), -1.0, 1.0), stop_mode};
+      const OperatorDecision d = Drive(desired, 1, &door).back();
+      ASSERT_FALSE(TouchesMap(options_.arcs.footprint, base_.pose, op_->localMap(), 0.0))
+          << "start " << start.y << " step " << step;
+      EXPECT_FALSE(d.stuck) << "start y " << start.y << " step " << step << " x " << base_.pose.x;
+      max_x = std::max(max_x, base_.pose.x);
+    }
+    EXPECT_GT(max_x, wall_x + 1.2) << "start y " << start.y << " got to x " << max_x;
+  }
+}
+
 // The property the operator guarantees: in a static world it never drives the (grown) footprint
 // into an occupied cell, whatever it is asked to do, with the base following its commands within
 // the acceleration limits.
