@@ -1,16 +1,16 @@
 // scripts/bench mapper: the mapper on each shipped world (worlds/*.yaml), its team of robots
-// driving a seeded route of random goals with the world's odometry noise, the simulator's laser
-// (scans also see the other robots) and every keyframe shared with every other robot's mapper at
-// once. Prints one JSON object:
-//  - per world and robot: trajectory RMSE of robot 0's mapper (and of odometry alone) against the
+// driving a seeded route of random goals (planned on the ground truth with the common wavefront,
+// kept >= 0.4 m from walls, followed by a carrot controller at 0.5 m/s, 60 deg/s) with the world's
+// odometry noise, the simulator's laser (scans also see the other robots, except one that would
+// overlap the scanner: the bench's robots do not avoid each other) and every keyframe shared with
+// every other robot's mapper at once. Prints one JSON object:
+//  - per world and robot: distance driven, closest approach to a wall, trajectory RMSE of robot 0's mapper (and of odometry alone) against the
 //    truth; map accuracy of robot 0's map (known cells that the ground truth agrees with, within
 //    one cell); keyframe time (the whole AddOwnScan/AddTeamKeyframe of a keyframe: front end,
 //    loop closures, optimisations); optimisation times;
 //  - a 3,000-keyframe graph (5 robots in hospital, one keyframe per metre or 0.52 rad): the time
 //    of its optimisations after loop closures, of a full grid rebuild, and memory per 1,000.
 // Times are wall-clock on this machine (see "machine"), single-threaded.
-// Known defect: the route follower (Follow) can oscillate at route corners, turning back and forth
-// in place; a robot then adds a keyframe per 0.52 rad and the graph explodes (seen on hospital).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -24,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "coop_explore/common/random.h"
+#include "coop_explore/common/unicycle.h"
 #include "coop_explore/common/wavefront.h"
 #include "coop_explore/mapper/mapper.h"
 #include "coop_explore/sim/laser.h"
@@ -32,6 +33,9 @@
 
 using namespace coop_explore;
 using Clock = std::chrono::steady_clock;
+
+// Two robots closer than this (twice the footprint's circumscribed radius) would overlap.
+constexpr double kOverlapM = 0.8;
 
 namespace {
 
@@ -100,28 +104,44 @@ std::vector<Eigen::Vector2d> RandomRoute(const OccupancyGrid& grid, const std::v
   return route;
 }
 
-// Poses of a robot following `route` at `speed` (m per step) and turning at `turn` (rad per step).
-std::vector<Pose2D> Follow(const std::vector<Eigen::Vector2d>& route, const Pose2D& start, double step_m,
-                           double turn_rad) {
+// The true poses (every 0.1 s) of a differential-drive robot following `route` with a carrot
+// controller. A progress index tracks the route and only moves forward: to the nearest route point
+// within kWindow (arc length) ahead, the farthest one on ties (within kTie), so that where the route doubles
+// back the index passes to the way back. The carrot sits kLookahead further along the route (arc
+// length). The robot turns in place when the carrot is more than kTurnInPlace off its heading,
+// else drives an arc towards it, slower with the heading error. Proportional steering.
+std::vector<Pose2D> Follow(const std::vector<Eigen::Vector2d>& route, const Pose2D& start) {
+  constexpr double kDt = 0.1, kMaxV = 0.5, kMaxW = 60.0 * M_PI / 180.0;
+  constexpr double kLookahead = 0.6, kWindow = 1.0, kTie = 0.01, kTurnInPlace = 0.7, kGain = 1.5;
+  constexpr double kDone = 0.15;
   std::vector<Pose2D> poses{start};
+  if (route.size() < 2) return poses;
+  std::vector<double> along(route.size(), 0.0);  // arc length at each route point
+  for (size_t i = 1; i < route.size(); ++i) along[i] = along[i - 1] + (route[i] - route[i - 1]).norm();
   Pose2D p = start;
-  size_t next = 1;
-  const size_t max_steps = 40 * route.size() + 1000;  // a guard; the follower always progresses
-  while (next < route.size() && poses.size() < max_steps) {
-    // Aim at a point ~0.5 m ahead on the route.
-    size_t aim = next;
-    while (aim + 1 < route.size() && (route[aim] - p.translation()).norm() < 0.5) ++aim;
-    const Eigen::Vector2d d = route[aim] - p.translation();
+  size_t progress = 0;
+  const size_t max_steps = static_cast<size_t>(along.back() / (kMaxV * kDt)) * 4 + 2000;  // a guard
+  while (poses.size() < max_steps) {
+    auto dist = [&](size_t i) { return (route[i] - p.translation()).norm(); };
+    double nearest = dist(progress);
+    size_t end = progress;
+    while (end + 1 < route.size() && along[end + 1] - along[progress] <= kWindow) ++end;
+    for (size_t j = progress; j <= end; ++j) nearest = std::min(nearest, dist(j));
+    for (size_t j = end + 1; j-- > progress;)
+      if (dist(j) <= nearest + kTie) {
+        progress = j;
+        break;
+      }
+    if (progress + 1 == route.size() && dist(progress) < kDone) break;
+    size_t carrot = progress;
+    while (carrot + 1 < route.size() && along[carrot] - along[progress] < kLookahead) ++carrot;
+    const Eigen::Vector2d d = route[carrot] - p.translation();
     const double err = NormalizeAngle(std::atan2(d.y(), d.x()) - p.theta);
-    if (std::abs(err) > 0.3) {
-      p.theta = NormalizeAngle(p.theta + std::clamp(err, -turn_rad, turn_rad));
-    } else {
-      p.theta = NormalizeAngle(p.theta + err);  // small: steer straight at the aim point
-      const double len = std::min(step_m, d.norm());
-      p.x += len * std::cos(p.theta);
-      p.y += len * std::sin(p.theta);
-    }
-    while (next < route.size() && (route[next] - p.translation()).norm() < 0.3) ++next;
+    const double w = std::clamp(kGain * err, -kMaxW, kMaxW);
+    const double v = std::abs(err) > kTurnInPlace
+                         ? 0.0
+                         : std::min(kMaxV * (1.0 - std::abs(err) / kTurnInPlace), d.norm() / kDt);
+    p = IntegrateUnicycle(p, v, w, kDt);
     poses.push_back(p);
   }
   return poses;
@@ -185,12 +205,13 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
     std::mt19937_64 route_rng = MakeRandomStream(seed, world_name + "/route_" + std::to_string(i));
     const auto route = RandomRoute(world.grid, clearance, starts[i], length_m, &route_rng);
     // 10 Hz at 0.5 m/s and 60 deg/s.
-    RobotRun run{Follow(route, starts[i], 0.05, 0.105), sim::Odometry(world.robots[i].odometry_noise),
+    RobotRun run{Follow(route, starts[i]), sim::Odometry(world.robots[i].odometry_noise),
                  MakeRandomStream(seed, world_name + "/robot_" + std::to_string(i)), {}, {}};
     steps = std::max(steps, run.truth.size());
     runs.push_back(std::move(run));
   }
   Stats keyframe_ms, front_end_ms, optimization_ms;
+  long refused_scans = 0;
   std::vector<float> ranges;
   for (size_t t = 0; t < steps; ++t) {
     for (int i = 0; i < n; ++i) {
@@ -199,8 +220,14 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
       if (t > 0 && t < run.truth.size()) run.odometry.Update(run.truth[k - 1], run.truth[k], &run.rng);
       if (!mappers[i]->WantsScan(run.odometry.pose())) continue;
       std::vector<std::pair<Pose2D, sim::Footprint>> others;
-      for (int j = 0; j < n; ++j)
-        if (j != i) others.push_back({runs[j].truth[std::min(t, runs[j].truth.size() - 1)], sim::Footprint()});
+      // The bench's robots do not avoid each other: a robot that would overlap this one (closer
+      // than two footprint radii, a collision in reality) is left out of its scan.
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        const Pose2D& other = runs[j].truth[std::min(t, runs[j].truth.size() - 1)];
+        if ((other.translation() - run.truth[k].translation()).norm() > kOverlapM)
+          others.push_back({other, sim::Footprint()});
+      }
       laser_sim.Scan(run.truth[k], world.robots[i].laser, others, &run.rng, &ranges);
       const uint32_t optimizations = mappers[i]->Stats().optimizations;
       const auto t0 = Clock::now();
@@ -208,7 +235,10 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
       const auto kf = mappers[i]->AddOwnScan(MakeScan(world.robots[i].laser, ranges), t * 0.1,
                                              run.odometry.pose(), world.robots[i].laser.mount, &problem);
       keyframe_ms.add(Ms(t0));
-      if (!kf) continue;
+      if (!kf) {
+        if (!problem.empty()) ++refused_scans;
+        continue;
+      }
       front_end_ms.add(mappers[i]->lastFrontEndSeconds() * 1e3);
       if (mappers[i]->Stats().optimizations != optimizations)
         optimization_ms.add(mappers[i]->lastOptimizationSeconds() * 1e3);
@@ -245,8 +275,18 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
     const double cnt = std::max<size_t>(1, runs[i].keyframe_truth.size());
     const double rmse = std::sqrt(se / cnt);
     worst_rmse = std::max(worst_rmse, rmse);
-    std::snprintf(buf, sizeof buf, "%s{\"robot\": %d, \"keyframes\": %zu, \"ate_rmse_m\": %.4f, \"odometry_rmse_m\": %.4f}",
-                  i ? ", " : "", i, runs[i].keyframe_truth.size(), rmse, std::sqrt(se_odom / cnt));
+    double driven = 0.0, min_clearance = 1e9;
+    for (size_t k = 0; k < runs[i].truth.size(); ++k) {
+      if (k) driven += (runs[i].truth[k].translation() - runs[i].truth[k - 1].translation()).norm();
+      const Eigen::Vector2i c = world.grid.geometry.worldToCell(runs[i].truth[k].translation());
+      if (world.grid.geometry.contains(c.x(), c.y()))
+        min_clearance = std::min<double>(min_clearance, clearance[world.grid.geometry.index(c.x(), c.y())]);
+    }
+    std::snprintf(buf, sizeof buf,
+                  "%s{\"robot\": %d, \"driven_m\": %.1f, \"min_clearance_m\": %.2f, \"keyframes\": %zu, "
+                  "\"ate_rmse_m\": %.4f, \"odometry_rmse_m\": %.4f}",
+                  i ? ", " : "", i, driven, min_clearance, runs[i].keyframe_truth.size(), rmse,
+                  std::sqrt(se_odom / cnt));
     robots += buf;
   }
   robots += "]";
@@ -254,9 +294,9 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   std::snprintf(buf, sizeof buf,
                 "{\"world\": \"%s\", \"robots\": %s, \"ate_rmse_worst_m\": %.4f, \"map_accuracy\": %.5f, "
                 "\"map_known_cells\": %ld, \"total_keyframes\": %u, \"loop_closures\": %u, "
-                "\"optimizations\": %u, ",
+                "\"optimizations\": %u, \"refused_scans\": %ld, ",
                 world_name.c_str(), robots.c_str(), worst_rmse, accuracy, known, st.total_keyframes,
-                st.loop_closures, st.optimizations);
+                st.loop_closures, st.optimizations, refused_scans);
   std::string out = buf;
   std::snprintf(buf, sizeof buf,
                 "\"keyframe_ms_mean\": %.3f, \"keyframe_ms_p95\": %.3f, \"keyframe_ms_max\": %.3f, "
@@ -283,8 +323,7 @@ std::string RunLargeGraph(int target, uint64_t seed) {
   std::vector<std::mt19937_64> rngs;
   for (int i = 0; i < n; ++i) {
     std::mt19937_64 route_rng = MakeRandomStream(seed, "large/route_" + std::to_string(i));
-    truth[i] = Follow(RandomRoute(world.grid, clearance, starts[i], 1.2 * target / n, &route_rng), starts[i],
-                      0.05, 0.105);
+    truth[i] = Follow(RandomRoute(world.grid, clearance, starts[i], 1.2 * target / n, &route_rng), starts[i]);
     odom.emplace_back(world.robots[i].odometry_noise);
     rngs.push_back(MakeRandomStream(seed, "large/robot_" + std::to_string(i)));
   }
