@@ -1,5 +1,7 @@
-// wander: the scripted driver of scripts/demo and quick tests. For every robot_i it turns each
-// base_scan into a cmd_vel with the core Wanderer (drive ahead, turn away from obstacles, drift).
+// wander: the scripted driver of quick tests and the simulator benchmark. For every robot_i it
+// turns each base_scan into a cmd_vel with the core Wanderer (drive ahead, turn away from
+// obstacles, drift). ~work_s makes it a deliberately slow node (that much wall time per scan), to
+// test the simulator's lockstep, in which it takes part like the robot nodes.
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,6 +12,7 @@
 
 #include "conversions.h"
 #include "coop_explore/common/random.h"
+#include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/sim/wander.h"
 #include "node_constants.h"
 
@@ -19,7 +22,8 @@ namespace {
 
 class WanderNode {
  public:
-  WanderNode(int robots, uint64_t seed, const WanderOptions& options) {
+  WanderNode(int robots, uint64_t seed, const WanderOptions& options, double work_s)
+      : work_s_(work_s) {
     ros::NodeHandle nh;
     for (int i = 0; i < robots; ++i) {
       ros::NodeHandle robot_nh(nh, RobotNamespace(i));
@@ -33,6 +37,9 @@ class WanderNode {
 
  private:
   void OnScan(int robot, const sensor_msgs::LaserScan& scan) {
+    const auto progress = progress_.DoneWhenReturning(RobotNamespace(robot) + "/scan",
+                                                      SimProgressReporter::NextScan(scan));
+    if (work_s_ > 0.0) ros::WallDuration(work_s_).sleep();
     std::string reason;
     const auto laser = LaserModelOf(scan, &reason);
     if (!laser) {
@@ -49,6 +56,8 @@ class WanderNode {
   std::vector<std::unique_ptr<Wanderer>> wanderers_;
   std::vector<ros::Publisher> cmd_pubs_;
   std::vector<ros::Subscriber> scan_subs_;
+  const double work_s_;
+  SimProgressReporter progress_;
 };
 
 }  // namespace
@@ -60,20 +69,23 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "wander");
   ros::NodeHandle pnh("~");
   int robots = 5, seed = 1;
+  double work_s = 0.0;
   WanderOptions options;
   pnh.param("robots", robots, robots);
   pnh.param("seed", seed, seed);
   pnh.param("cruise_speed_mps", options.cruise_speed_mps, options.cruise_speed_mps);
   pnh.param("turn_speed_rps", options.turn_speed_rps, options.turn_speed_rps);
   pnh.param("stop_distance_m", options.stop_distance_m, options.stop_distance_m);
+  pnh.param("work_s", work_s, work_s);
   std::vector<std::string> problems = options.Validate();
   if (robots < 1) problems.push_back("~robots must be >= 1");
   if (seed < 0) problems.push_back("~seed must be >= 0");
+  if (!(work_s >= 0.0 && work_s < 10.0)) problems.push_back("~work_s must be in [0, 10) s");
   if (!problems.empty()) {
     for (const std::string& p : problems) ROS_FATAL("wander: %s", p.c_str());
     return 1;
   }
-  WanderNode node(robots, static_cast<uint64_t>(seed), options);
+  WanderNode node(robots, static_cast<uint64_t>(seed), options, work_s);
   ros::spin();
   return 0;
 }
