@@ -63,7 +63,7 @@ loop_agreement_m: 0.2  # [m] larger closures need a second closure implying the 
 loop_agreement_rad: 0.05  # [rad] ... and this
 loop_pending_keyframes: 10  # [keyframes] an unconfirmed closure waits this long for confirmation
 optimize_min_keyframes: 5  # [keyframes] optimise after a closure once this many keyframes were added since the last optimisation
-regrid_tolerance_m: 0.02  # [m] after an optimisation, keyframes whose scan moved less than this keep their cells
+regrid_tolerance_m: 0.02  # [m] keyframes an optimisation moved by less than this (translation + turn x longest beam) keep their cells; the others are redrawn, batched, when the map is next asked for
 max_invalid_beam_fraction: 0.5  # [1] scans with more NaN / negative beams than this fraction are dropped
 
 # Node timing and input checks (sim time)

@@ -205,6 +205,11 @@ int Mapper::Insert(Keyframe kf) {
   node.points = ScanPoints(kf.scan, kf.sensor_offset, options_.match_max_range_m,
                            options_.match_point_spacing_m);
   for (const auto& p : node.points) node.max_point_range_m = std::max(node.max_point_range_m, p.norm());
+  const double free_range = std::min(options_.grid.max_free_range_m, kf.scan.layout.range_max_m);
+  for (float r : kf.scan.ranges)
+    if (!std::isnan(r))
+      node.max_drawn_range_m = std::max(node.max_drawn_range_m, std::min<double>(r, free_range));
+  node.max_drawn_range_m += std::hypot(kf.sensor_offset.x, kf.sensor_offset.y);
   node.keyframe = std::move(kf);
   node.graph_id = graph_.AddNode(initial, fixed);
   const int id = node.graph_id;
@@ -253,6 +258,7 @@ int Mapper::Insert(Keyframe kf) {
   grid_.Add(added.keyframe.scan, added.keyframe.sensor_offset, EstimateOf(id));
   added.rendered = true;
   added.rendered_pose = EstimateOf(id);
+  ++map_revision_;
 
   LoopClosures(id);
   ++keyframes_since_optimization_;
@@ -456,18 +462,23 @@ void Mapper::Optimize() {
   keyframes_since_optimization_ = 0;
   closures_since_optimization_ = 0;
   optimize_now_ = false;
-  UpdateGrid();
+  grid_stale_ = true;
+  ++map_revision_;
   ++graph_revision_;
 }
 
-void Mapper::UpdateGrid() {
+void Mapper::FlushGrid() {
+  if (!grid_stale_) return;
+  grid_stale_ = false;
   for (Node& n : nodes_) {
     const Pose2D& now = EstimateOf(n.graph_id);
     if (n.rendered) {
-      const Pose2D d = Between(n.rendered_pose, now);
-      const double moved = std::hypot(d.x, d.y) + std::abs(d.theta) * n.max_point_range_m;
+      // Every drawn cell moves by at most the translation plus the turn times the beam length.
+      const double moved = (now.translation() - n.rendered_pose.translation()).norm() +
+                           std::abs(NormalizeAngle(now.theta - n.rendered_pose.theta)) * n.max_drawn_range_m;
       if (moved < options_.regrid_tolerance_m) continue;
       grid_.Remove(n.keyframe.scan, n.keyframe.sensor_offset, n.rendered_pose);
+      ++redrawn_keyframes_;
     }
     grid_.Add(n.keyframe.scan, n.keyframe.sensor_offset, now);
     n.rendered = true;
@@ -476,6 +487,8 @@ void Mapper::UpdateGrid() {
 }
 
 void Mapper::RebuildGrid() {
+  grid_stale_ = false;
+  ++map_revision_;
   grid_.Clear();
   for (Node& n : nodes_) {
     n.rendered_pose = EstimateOf(n.graph_id);

@@ -15,6 +15,8 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <memory>
 #include <random>
 #include <string>
@@ -27,6 +29,7 @@
 #include "coop_explore/common/unicycle.h"
 #include "coop_explore/common/wavefront.h"
 #include "coop_explore/mapper/mapper.h"
+#include "coop_explore/mapper/mapper_options_io.h"
 #include "coop_explore/sim/laser.h"
 #include "coop_explore/sim/odometry.h"
 #include "coop_explore/sim/world.h"
@@ -186,7 +189,8 @@ double Accuracy(const OccupancyGrid& map, const OccupancyGrid& truth, long* know
 }
 
 // The team drives `length_m` each through `world_name`; every robot runs its own mapper.
-std::string RunWorld(const std::string& world_name, double length_m, uint64_t seed) {
+std::string RunWorld(const std::string& world_name, double length_m, uint64_t seed,
+                     const mapper::MapperOptions& options) {
   const auto loaded = sim::LoadWorld(std::string(COOP_SOURCE_DIR) + "/worlds/" + world_name + ".yaml");
   if (!loaded.world) return "{\"world\": \"" + world_name + "\", \"error\": \"" + loaded.error + "\"}";
   const sim::World& world = *loaded.world;
@@ -196,7 +200,6 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   const std::vector<float> clearance = Clearance(world.grid);
   sim::LaserSimulator laser_sim(world.grid);
 
-  mapper::MapperOptions options;  // shipped defaults
   std::vector<std::unique_ptr<mapper::Mapper>> mappers;
   std::vector<RobotRun> runs;
   size_t steps = 0;
@@ -213,7 +216,14 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   Stats keyframe_ms, front_end_ms, optimization_ms;
   long refused_scans = 0;
   std::vector<float> ranges;
+  Stats map_ms;  // Map() as the node calls it, every map_publish_period_s (2 s) of sim time
   for (size_t t = 0; t < steps; ++t) {
+    if (t % 20 == 19)
+      for (int i = 0; i < n; ++i) {
+        const auto t0 = Clock::now();
+        const OccupancyGrid published = mappers[i]->Map();
+        map_ms.add(Ms(t0));
+      }
     for (int i = 0; i < n; ++i) {
       RobotRun& run = runs[i];
       const size_t k = std::min(t, run.truth.size() - 1);
@@ -272,6 +282,13 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
       if (est) se += (est->translation() - truth.translation()).squaredNorm();
       se_odom += ((starts[i] * runs[i].keyframe_odom[k]).translation() - truth.translation()).squaredNorm();
     }
+    if (getenv("COOP_BENCH_TRACE"))
+      for (size_t k = 0; k < runs[i].keyframe_truth.size(); ++k) {
+        const auto& [seq, truth] = runs[i].keyframe_truth[k];
+        const auto est = m0.KeyframePose(i, seq);
+        std::fprintf(stderr, "TRACE %s %d %u truth %.2f %.2f err %.3f %.3f %.3f\n", world_name.c_str(), i, seq, truth.x, truth.y,
+                     est->x - truth.x, est->y - truth.y, NormalizeAngle(est->theta - truth.theta));
+      }
     const double cnt = std::max<size_t>(1, runs[i].keyframe_truth.size());
     const double rmse = std::sqrt(se / cnt);
     worst_rmse = std::max(worst_rmse, rmse);
@@ -300,14 +317,16 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   std::string out = buf;
   std::snprintf(buf, sizeof buf,
                 "\"keyframe_ms_mean\": %.3f, \"keyframe_ms_p95\": %.3f, \"keyframe_ms_max\": %.3f, "
-                "\"front_end_ms_mean\": %.3f, \"optimization_ms_mean\": %.3f, \"optimization_ms_max\": %.3f}",
+                "\"front_end_ms_mean\": %.3f, \"optimization_ms_mean\": %.3f, \"optimization_ms_max\": %.3f, "
+                "\"map_ms_mean\": %.3f, \"map_ms_max\": %.3f, \"redrawn_keyframes\": %lu}",
                 keyframe_ms.mean(), keyframe_ms.quantile(0.95), keyframe_ms.max(), front_end_ms.mean(),
-                optimization_ms.mean(), optimization_ms.max());
+                optimization_ms.mean(), optimization_ms.max(), map_ms.mean(), map_ms.max(),
+                static_cast<unsigned long>(m0.redrawnKeyframes()));
   return out + buf;
 }
 
 // One mapper fed 5 robots' keyframes (one per metre / 0.52 rad) until the graph has `target`.
-std::string RunLargeGraph(int target, uint64_t seed) {
+std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions& options) {
   const auto loaded = sim::LoadWorld(std::string(COOP_SOURCE_DIR) + "/worlds/hospital.yaml");
   if (!loaded.world) return "{\"error\": \"" + loaded.error + "\"}";
   const sim::World& world = *loaded.world;
@@ -316,7 +335,6 @@ std::string RunLargeGraph(int target, uint64_t seed) {
   for (const auto& r : world.robots) starts.push_back(r.start);
   const std::vector<float> clearance = Clearance(world.grid);
   sim::LaserSimulator laser_sim(world.grid);
-  mapper::MapperOptions options;
   mapper::Mapper mapper(options, 0, starts);
   std::vector<std::vector<Pose2D>> truth(n);
   std::vector<sim::Odometry> odom;
@@ -402,17 +420,45 @@ std::string Machine() {
 
 }  // namespace
 
+// bench_mapper [route_m per robot (120)] [keyframes of the large graph (3000, 0: skip)]
+//              [--worlds=hospital,moon,parking] [mapper parameter=value ...] (config/mapper.yaml names)
 int main(int argc, char** argv) {
   const double length_m = argc > 1 ? std::atof(argv[1]) : 120.0;
   const int large = argc > 2 ? std::atoi(argv[2]) : 3000;
-  std::printf("{\"benchmark\": \"mapper\", \"machine\": \"%s\", \"route_length_m_per_robot\": %.0f, \"worlds\": [",
-              Machine().c_str(), length_m);
+  std::vector<std::string> worlds{"hospital", "moon", "parking"};
+  std::map<std::string, double> values;
+  std::string overrides;
+  for (int a = 3; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const size_t eq = arg.find('=');
+    if (eq == std::string::npos) {
+      std::fprintf(stderr, "bench_mapper: '%s' is not name=value\n", arg.c_str());
+      return 2;
+    }
+    if (arg.rfind("--worlds=", 0) == 0) {
+      worlds.clear();
+      std::stringstream list(arg.substr(eq + 1));
+      for (std::string w; std::getline(list, w, ',');) worlds.push_back(w);
+      continue;
+    }
+    values[arg.substr(0, eq)] = std::atof(arg.c_str() + eq + 1);
+    overrides += (overrides.empty() ? "" : ", ") + ("\"" + arg.substr(0, eq) + "\": " + arg.substr(eq + 1));
+  }
+  mapper::MapperOptions options;  // shipped defaults, then the overrides
+  mapper::MapperNodeOptions node_options;
+  std::vector<std::string> problems = mapper::SetMapperParameters(values, &options, &node_options);
+  for (const std::string& p : options.Validate()) problems.push_back(p);
+  for (const std::string& p : problems) std::fprintf(stderr, "bench_mapper: %s\n", p.c_str());
+  if (!problems.empty()) return 2;
+  std::printf("{\"benchmark\": \"mapper\", \"machine\": \"%s\", \"route_length_m_per_robot\": %.0f, "
+              "\"parameter_overrides\": {%s}, \"worlds\": [",
+              Machine().c_str(), length_m, overrides.c_str());
   bool first = true;
-  for (const char* world : {"hospital", "moon", "parking"}) {
-    std::printf("%s%s", first ? "" : ", ", RunWorld(world, length_m, 1).c_str());
+  for (const std::string& world : worlds) {
+    std::printf("%s%s", first ? "" : ", ", RunWorld(world, length_m, 1, options).c_str());
     std::fflush(stdout);
     first = false;
   }
-  std::printf("], \"large_graph\": %s}\n", large > 0 ? RunLargeGraph(large, 2).c_str() : "null");
+  std::printf("], \"large_graph\": %s}\n", large > 0 ? RunLargeGraph(large, 2, options).c_str() : "null");
   return 0;
 }

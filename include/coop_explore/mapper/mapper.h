@@ -72,7 +72,8 @@ struct MapperOptions {
   // Optimise after a closure once this many keyframes were added since the last optimisation
   // (a closure moving a keyframe by more than loop_direct_accept_m optimises at once).
   int optimize_min_keyframes = 5;
-  // After an optimisation, keyframes whose scan endpoints moved less than this keep their cells.
+  // Keyframes an optimisation moved by less than this (translation + turn x longest drawn beam)
+  // keep their cells; the others are redrawn, batched, at the next Map() / FlushGrid().
   double regrid_tolerance_m = 0.02;
   // A scan with more invalid (NaN, negative) beams than this fraction is dropped.
   double max_invalid_beam_fraction = 0.5;
@@ -146,9 +147,15 @@ class Mapper {
   // This robot's latest estimate of base_link in map at the given odometry pose.
   Pose2D EstimateInMap(const Pose2D& odom_pose) const { return MapToOdom() * odom_pose; }
 
-  OccupancyGrid Map() const { return grid_.ToOccupancyGrid(); }
-  // Changes whenever the grid changed.
-  uint64_t mapRevision() const { return grid_.revision(); }
+  // The map at the current estimates: first redraws the keyframes an optimisation moved (see
+  // FlushGrid), then renders the grid.
+  OccupancyGrid Map() {
+    FlushGrid();
+    return grid_.ToOccupancyGrid();
+  }
+  // Changes whenever the map changed: a keyframe drawn, an optimisation (whose redraw may still be
+  // pending), a rebuild. FlushGrid alone does not change it.
+  uint64_t mapRevision() const { return map_revision_; }
   // Changes whenever the graph (nodes, edges or poses) changed.
   uint64_t graphRevision() const { return graph_revision_; }
   MapperStats Stats() const;
@@ -160,6 +167,8 @@ class Mapper {
   int robotId() const { return robot_id_; }
   int teamSize() const { return static_cast<int>(starts_.size()); }
   const MapperOptions& options() const { return options_; }
+  // The grid as drawn so far: keyframes moved by optimisations since the last FlushGrid are still
+  // drawn at their old poses.
   const GridBuilder& grid() const { return grid_; }
   size_t memoryBytes() const;
   // Time spent in the last Optimize (s) and the last keyframe's front end (s), for benchmarks.
@@ -168,8 +177,19 @@ class Mapper {
 
   // Forces an optimisation now (also done automatically after loop closures).
   void Optimize();
-  // Renders the whole grid again from every keyframe at its current pose (the incremental update
-  // after an optimisation normally makes this unnecessary).
+  // Brings the grid up to date with the optimised poses: every keyframe whose drawn scan would
+  // move by at least regrid_tolerance_m (translation plus rotation times its longest drawn beam)
+  // is removed at its old pose and drawn at its new one; the others keep their cells. Optimize()
+  // only marks the grid stale, so the redraws of several optimisations are batched into the next
+  // Map() / FlushGrid() (the node asks for the map at most every map_publish_period_s). Counts are
+  // exact: the result equals a rebuild of every keyframe at the pose it is drawn at. Cheap when
+  // nothing is pending.
+  void FlushGrid();
+  // True if an optimisation moved poses since the last FlushGrid.
+  bool gridStale() const { return grid_stale_; }
+  // Keyframes redrawn by FlushGrid so far (each redraw = one removal and one addition).
+  uint64_t redrawnKeyframes() const { return redrawn_keyframes_; }
+  // Renders the whole grid again from every keyframe at its current pose.
   void RebuildGrid();
 
  private:
@@ -177,6 +197,7 @@ class Mapper {
     Keyframe keyframe;
     std::vector<Eigen::Vector2d> points;   // for matching, base_link
     double max_point_range_m = 0.0;
+    double max_drawn_range_m = 0.0;        // longest beam the grid draws (returns and no-returns)
     int graph_id = -1;
     bool rendered = false;
     Pose2D rendered_pose;
@@ -198,7 +219,6 @@ class Mapper {
   void AddLoopEdge(const PendingClosure& closure);
   Eigen::Matrix3d OdometryInformation(const Pose2D& delta) const;
   Eigen::Matrix3d MatchInformation(const MatchResult& match) const;
-  void UpdateGrid();
   const Pose2D& EstimateOf(int node) const { return graph_.pose(nodes_[node].graph_id); }
 
   const MapperOptions options_;
@@ -219,6 +239,9 @@ class Mapper {
   int keyframes_since_optimization_ = 0;
   int closures_since_optimization_ = 0;
   bool optimize_now_ = false;
+  bool grid_stale_ = false;
+  uint64_t redrawn_keyframes_ = 0;
+  uint64_t map_revision_ = 0;
   uint32_t loop_closures_ = 0;
   uint32_t rejected_loop_closures_ = 0;
   uint32_t optimizations_ = 0;

@@ -108,6 +108,75 @@ TEST_F(MapperTest, ASingleRobotClosesTheLoopAndStaysAccurate) {
   EXPECT_EQ(at(10.0, 7.0), kUnknown);  // inside the inner block
 }
 
+// Cells of `a` and `b` (same resolution, world-fixed cells) that differ, over the union of both;
+// a cell outside a grid counts as unknown there.
+int DifferingCells(const OccupancyGrid& a, const OccupancyGrid& b, int* known) {
+  auto value = [](const OccupancyGrid& g, const Eigen::Vector2d& p) -> int8_t {
+    const Eigen::Vector2i c = g.geometry.worldToCell(p);
+    return g.geometry.contains(c.x(), c.y()) ? g.at(c.x(), c.y()) : kUnknown;
+  };
+  int differ = 0;
+  *known = 0;
+  for (const OccupancyGrid* g : {&a, &b})
+    for (int i = 0; i < g->geometry.size(); ++i) {
+      const Eigen::Vector2d p = g->geometry.indexToWorld(i);
+      const int8_t va = value(a, p), vb = value(b, p);
+      if (g == &b && a.geometry.contains(a.geometry.worldToCell(p).x(), a.geometry.worldToCell(p).y()))
+        continue;  // counted in the pass over a
+      if (va != kUnknown || vb != kUnknown) ++*known;
+      if (va != vb) ++differ;
+    }
+  return differ;
+}
+
+// The map asked for every few scans (as the node does) while loops close: the batched redraw of
+// moved keyframes gives exactly the grid of a full rebuild when every motion is redrawn.
+TEST_F(MapperTest, BatchedRedrawAfterOptimisationsEqualsAFullRebuild) {
+  options_.regrid_tolerance_m = 1e-9;
+  Mapper mapper(options_, 0, starts_);
+  const std::vector<Pose2D> truth = testing::Route(Route0(), 0.25, 0.25);
+  std::mt19937_64 rng(11);
+  const std::vector<Pose2D> odom = testing::NoisyOdometry(truth, 0.03, 0.05, &rng, 0.01);
+  int stale_flushes = 0;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    std::string problem;
+    mapper.AddOwnScan(testing::SimulateScan(world_, truth[i], laser_, 0.01, &rng), 0.1 * i, odom[i],
+                      laser_, &problem);
+    if (i % 40 == 39) {
+      if (mapper.gridStale()) ++stale_flushes;
+      mapper.Map();
+      EXPECT_FALSE(mapper.gridStale());
+    }
+  }
+  ASSERT_GT(mapper.Stats().optimizations, 1u);
+  EXPECT_GT(stale_flushes, 0);
+  mapper.Optimize();
+  EXPECT_TRUE(mapper.gridStale());
+  const uint64_t revision = mapper.mapRevision();
+  const OccupancyGrid flushed = mapper.Map();
+  EXPECT_GT(mapper.redrawnKeyframes(), 0u);
+  EXPECT_EQ(mapper.mapRevision(), revision);  // the redraw only catches up with the optimisation
+  mapper.RebuildGrid();
+  const OccupancyGrid rebuilt = mapper.Map();
+  int known = 0;
+  EXPECT_EQ(DifferingCells(flushed, rebuilt, &known), 0);
+  EXPECT_GT(known, 10000);
+}
+
+// With the shipped tolerance, keyframes that moved by less than it keep their cells: the map stays
+// within a fraction of a percent of a full rebuild, with fewer redraws.
+TEST_F(MapperTest, RedrawWithinTheToleranceStaysCloseToAFullRebuild) {
+  Mapper mapper(options_, 0, starts_);
+  Run(&mapper, 0, Route0(), 11);
+  mapper.Optimize();
+  const OccupancyGrid flushed = mapper.Map();
+  mapper.RebuildGrid();
+  int known = 0;
+  const int differ = DifferingCells(flushed, mapper.Map(), &known);
+  EXPECT_GT(known, 10000);
+  EXPECT_LT(differ, 0.005 * known);
+}
+
 TEST_F(MapperTest, MergesTwoRobotsStreamsWithDuplicatesReorderingAndGaps) {
   Mapper a(options_, 0, starts_), b(options_, 1, starts_);
   const Drive da = Run(&a, 0, Route0(), 21);
