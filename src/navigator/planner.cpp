@@ -74,7 +74,12 @@ const char* ToString(PlanStatus status) {
   return "unknown";
 }
 
-Planner::Planner(const PlannerOptions& options) : options_(options) {}
+Planner::Planner(const PlannerOptions& options) : options_(options) {
+  for (uint16_t p = 0; p <= kMaxPenalty; ++p) {
+    straight_cost_[p] = WavefrontStepCost(kStraightStep, p);
+    diagonal_cost_[p] = WavefrontStepCost(kDiagonalStep, p);
+  }
+}
 
 std::vector<uint16_t> Planner::carvedPenalty(const Costmap& costmap, const Eigen::Vector2d& start,
                                              const std::vector<Eigen::Vector2d>& other_robots) const {
@@ -93,10 +98,8 @@ std::vector<uint16_t> Planner::carvedPenalty(const Costmap& costmap, const Eigen
 bool Planner::searchAStar(const GridGeometry& g, const std::vector<uint16_t>& penalty, int start,
                           int goal, std::vector<int>* cells, uint32_t* cost) {
   const size_t n = static_cast<size_t>(g.size());
-  if (stamp_.size() != n || generation_ >= std::numeric_limits<uint32_t>::max() - 2) {
-    g_cost_.assign(n, 0);
-    parent_.assign(n, -1);
-    stamp_.assign(n, 0);
+  if (nodes_.size() != n || generation_ >= std::numeric_limits<uint32_t>::max() - 2) {
+    nodes_.assign(n, Node{0, 0, -1, 0});
     generation_ = 0;
   }
   generation_ += 2;
@@ -113,42 +116,54 @@ bool Planner::searchAStar(const GridGeometry& g, const std::vector<uint16_t>& pe
   queue.clear();
   const uint32_t start_f = Octile(g.cellX(start) - gx, g.cellY(start) - gy);
   queue.startAt(start_f);
-  g_cost_[static_cast<size_t>(start)] = 0;
-  parent_[static_cast<size_t>(start)] = -1;
-  stamp_[static_cast<size_t>(start)] = open;
+  nodes_[static_cast<size_t>(start)] = Node{0, open, -1, start_f};
   queue.push(start_f, start);
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const int height = g.height;
+  const int offsets[8] = {1, -1, width, -width, width + 1, -width + 1, width - 1, -width - 1};
+  const uint16_t* const pen = penalty.data();
+  Node* const nodes = nodes_.data();
+  const double inverse_width = 1.0 / width;
+  // Expansion order, tie-breaking (LIFO per key) and neighbour order are those of the plain
+  // formulation; only bounds checks (interior cells need none) and step costs (tables) are cheaper.
   while (!queue.empty()) {
     uint32_t f = 0;
     const int cell = queue.pop(&f);
     const size_t c = static_cast<size_t>(cell);
-    if (stamp_[c] == closed) continue;  // stale entry
-    const int cx = cell % width, cy = cell / width;
-    const uint32_t g_here = g_cost_[c];
-    if (g_here + Octile(cx - gx, cy - gy) != f) continue;  // stale entry (cost improved since)
-    stamp_[c] = closed;
+    Node& here = nodes[c];
+    if (here.stamp == closed) continue;  // stale entry
+    // here.f = here.g + octile(cell): an entry of another key is stale (its cost improved since).
+    if (here.f != f) continue;
+    const uint32_t g_here = here.g;
+    // cell / width without an integer division (exact after the correction).
+    int cy = static_cast<int>(static_cast<double>(cell) * inverse_width);
+    if (cy * width > cell) --cy;
+    if ((cy + 1) * width <= cell) ++cy;
+    const int cx = cell - cy * width;
+    here.stamp = closed;
     if (cell == goal) {
       *cost = g_here;
       cells->clear();
-      for (int k = goal; k >= 0; k = parent_[static_cast<size_t>(k)]) cells->push_back(k);
+      for (int k = goal; k >= 0; k = nodes[static_cast<size_t>(k)].parent) cells->push_back(k);
       std::reverse(cells->begin(), cells->end());
       return true;
     }
+    const bool interior = cx > 0 && cy > 0 && cx < width - 1 && cy < height - 1;
     for (int k = 0; k < 8; ++k) {
-      const int nx = cx + kDx[k], ny = cy + kDy[k];
-      if (!g.contains(nx, ny)) continue;
-      const size_t next = static_cast<size_t>(ny * width + nx);
-      if (stamp_[next] == closed || penalty[next] == kBlocked) continue;
-      if (k >= 4 && (penalty[static_cast<size_t>(cy * width + nx)] == kBlocked ||
-                     penalty[static_cast<size_t>(ny * width + cx)] == kBlocked))
+      if (!interior && !g.contains(cx + kDx[k], cy + kDy[k])) continue;
+      const int next = cell + offsets[k];
+      const uint16_t p = pen[next];
+      Node& there = nodes[next];
+      if (there.stamp == closed || p == kBlocked) continue;
+      if (k >= 4 && (pen[cell + kDx[k]] == kBlocked || pen[cell + kDy[k] * width] == kBlocked))
         continue;  // no corner cutting, as the wavefront
-      const uint32_t candidate = g_here + WavefrontStepCost(k < 4 ? kStraightStep : kDiagonalStep, penalty[next]);
-      if (stamp_[next] != open || candidate < g_cost_[next]) {
-        stamp_[next] = open;
-        g_cost_[next] = candidate;
-        parent_[next] = cell;
-        queue.push(candidate + Octile(nx - gx, ny - gy), static_cast<int>(next));
+      const uint32_t candidate =
+          g_here + (k < 4 ? straight_cost_ : diagonal_cost_)[std::min<uint16_t>(p, kMaxPenalty)];
+      if (there.stamp != open || candidate < there.g) {
+        const uint32_t f_next = candidate + Octile(cx + kDx[k] - gx, cy + kDy[k] - gy);
+        there = Node{candidate, open, cell, f_next};
+        queue.push(f_next, next);
       }
     }
   }
@@ -188,7 +203,11 @@ Plan Planner::plan(const Costmap& costmap, const Eigen::Vector2d& start, const E
     return finish(cells, cost);
 
   // Blocked or not reached: every reachable cell, to move the goal to the nearest of them.
-  const WavefrontResult wave = ComputeWavefront(g, penalty, {{start_cell, 0, 0}});
+  WavefrontOptions wave_options;
+  wave_options.record_order = false;
+  wavefront_.setGrid(g, penalty);
+  wavefront_.compute({{start_cell, 0, 0}}, wave_options, &wave_);
+  const WavefrontResult& wave = wave_;
   int target = goal_cell;
   {
     // Nearest reached cell to the goal within the search radius (ties: the cheaper to reach).

@@ -1,9 +1,12 @@
 // scripts/bench planner: costmap build (full and incremental) and planning time on 1000^2 and
-// 2000^2 cell maps of rooms and corridors at 0.05 m.
+// 2000^2 cell maps of rooms and corridors at 0.05 m. Best of the repeats, in process CPU time
+// (one core; other load on the machine inflates it little), the machine and load noted.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
+#include <ctime>
+#include <fstream>
 #include <random>
+#include <string>
 
 #include "coop_explore/navigator/costmap_builder.h"
 #include "coop_explore/navigator/planner.h"
@@ -12,8 +15,20 @@ using namespace coop_explore;
 
 namespace {
 
-double Ms(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+// Process CPU time in ms.
+double CpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+double Ms(double t0) { return CpuMs() - t0; }
+
+std::string Cpu() {
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpu, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
 }
 
 // A building: a grid of 8 m rooms with 1 m doors in every wall, and random clutter.
@@ -47,7 +62,7 @@ int main() {
     const CostmapOptions costmap_options;
     double build_ms = 1e9;
     for (int rep = 0; rep < 3; ++rep) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = CpuMs();
       const Costmap c = BuildCostmap(grid, costmap_options);
       build_ms = std::min(build_ms, Ms(t0));
       if (c.penalty.empty()) return 1;
@@ -60,7 +75,7 @@ int main() {
       for (int y = 300; y < 500; ++y)
         for (int x = 300; x < 500; ++x)
           if ((x * 7 + y * 13 + rep) % 97 == 0) grid.at(x, y) = grid.at(x, y) == kFree ? kOccupied : kFree;
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = CpuMs();
       builder.update(grid);
       incremental_ms = std::min(incremental_ms, Ms(t0));
     }
@@ -70,24 +85,30 @@ int main() {
     const Eigen::Vector2d start(4.0, 4.0), goal(extent - 4.5, extent - 4.5), near_goal(20.0, 12.0);
     double plan_ms = 1e9, near_ms = 1e9, length = 0.0;
     for (int rep = 0; rep < 5; ++rep) {
-      auto t0 = std::chrono::steady_clock::now();
+      double t0 = CpuMs();
       const Plan p = planner.plan(costmap, start, goal);
       plan_ms = std::min(plan_ms, Ms(t0));
       if (!p.ok() || p.goal_moved) { std::fprintf(stderr, "bad plan: %s\n", p.reason.c_str()); return 1; }
       length = p.length_m;
-      t0 = std::chrono::steady_clock::now();
+      t0 = CpuMs();
       if (!planner.plan(costmap, start, near_goal).ok()) return 1;
       near_ms = std::min(near_ms, Ms(t0));
     }
-    // The full wavefront (every reachable cell), as a strategy's distance map needs it.
+    // The full wavefront (every reachable cell), as a strategy's distance map needs it: a reused
+    // Wavefront, costs and labels only (set_grid once per costmap, not included).
     const std::vector<uint16_t> penalty = planner.carvedPenalty(costmap, start, {});
+    Wavefront wavefront;
+    wavefront.setGrid(costmap.geometry, penalty);
+    WavefrontOptions lean;
+    lean.record_parents = false;
+    lean.record_order = false;
+    WavefrontResult w;
     double wave_ms = 1e9;
     for (int rep = 0; rep < 5; ++rep) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const WavefrontResult w = ComputeWavefront(costmap.geometry, penalty,
-                                                 {{costmap.geometry.worldToIndex(start), 0, 0}});
+      const double t0 = CpuMs();
+      wavefront.compute({{costmap.geometry.worldToIndex(start), 0, 0}}, lean, &w);
       wave_ms = std::min(wave_ms, Ms(t0));
-      if (w.order.empty()) return 1;
+      if (!w.reached(costmap.geometry.worldToIndex(goal))) return 1;
     }
     std::printf("%s{\"cells\": %d, \"costmap_build_ms\": %.2f, \"costmap_incremental_10m_patch_ms\": %.2f, "
                 "\"full_wavefront_ms\": %.2f, \"plan_corner_to_corner_ms\": %.2f, "
@@ -95,6 +116,10 @@ int main() {
                 first ? "" : ", ", side * side, build_ms, incremental_ms, wave_ms, plan_ms, length, near_ms);
     first = false;
   }
-  std::printf("], \"machine\": \"best of repeats, one core\"}\n");
+  double load = -1.0;
+  std::ifstream("/proc/loadavg") >> load;
+  std::printf("], \"machine\": {\"cpu\": \"%s\", \"load_1min\": %.2f, "
+              "\"timing\": \"best of repeats, process CPU time, one core\"}}\n",
+              Cpu().c_str(), load);
   return 0;
 }

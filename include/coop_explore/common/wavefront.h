@@ -90,12 +90,14 @@ struct WavefrontResult {
 // The queue is a ring of buckets kStraightStep wide: no step is cheaper than kStraightStep, so
 // every cell in the lowest bucket already has its final cost and labels and parents follow the
 // order-free rules above; ties never depend on the processing order.
-// Not thread-safe (one per thread); copying is disabled (the buffers are large).
+// Not thread-safe (one per thread); movable, not copyable (the buffers are large).
 class Wavefront {
  public:
   Wavefront();
   Wavefront(const Wavefront&) = delete;
   Wavefront& operator=(const Wavefront&) = delete;
+  Wavefront(Wavefront&&) = default;
+  Wavefront& operator=(Wavefront&&) = default;
 
   // Prepares `penalty` (one entry per cell of `geometry`, kBlocked = impassable) for compute().
   // Precondition (asserted): penalty.size() == geometry.size().

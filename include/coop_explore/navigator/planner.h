@@ -1,6 +1,7 @@
 #ifndef COOP_EXPLORE_NAVIGATOR_PLANNER_H_
 #define COOP_EXPLORE_NAVIGATOR_PLANNER_H_
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -80,13 +81,23 @@ class Planner {
                    std::vector<int>* cells, uint32_t* cost);
 
   const PlannerOptions options_;
-  // A* scratch, valid where stamp_ == generation_ (open) or generation_ + 1 (closed).
-  std::vector<uint32_t> g_cost_;
-  std::vector<int32_t> parent_;
-  std::vector<uint32_t> stamp_;
+  // A* scratch per cell, valid where stamp == generation_ (open) or generation_ + 1 (closed); one
+  // struct per cell, so a visit touches one cache line instead of four.
+  struct Node {
+    uint32_t g;
+    uint32_t stamp;
+    int32_t parent;
+    uint32_t f;  // g + octile distance to the goal, the key of its live queue entry
+  };
+  std::vector<Node> nodes_;
   uint32_t generation_ = 0;
   std::unique_ptr<BucketQueue> queue_;
   uint32_t queue_max_increment_ = 0;
+  std::array<uint32_t, kMaxPenalty + 1> straight_cost_{};  // WavefrontStepCost by penalty
+  std::array<uint32_t, kMaxPenalty + 1> diagonal_cost_{};
+  // The fallback wave (goal blocked or not reached).
+  Wavefront wavefront_;
+  WavefrontResult wave_;
 };
 
 // Euclidean length of a polyline.
