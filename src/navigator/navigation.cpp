@@ -1,7 +1,11 @@
 #include "coop_explore/navigator/navigation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+
+#include "coop_explore/common/wavefront.h"
 
 namespace coop_explore {
 
@@ -18,6 +22,12 @@ std::vector<std::string> NavigationOptions::Validate() const {
   if (narrow_penalty < 1 || narrow_penalty > kMaxPenalty)
     p.push_back("narrow_penalty must be in [1, " + std::to_string(kMaxPenalty) + "]");
   if (!(narrow_lookahead_m >= 0.0)) p.push_back("narrow_lookahead_m must be >= 0");
+  if (!(yield_after_s > 0.0)) p.push_back("yield_after_s must be > 0");
+  if (!(yield_radius_m >= 0.0)) p.push_back("yield_radius_m must be >= 0");
+  if (!(yield_clearance_m >= 0.0)) p.push_back("yield_clearance_m must be >= 0");
+  if (!(yield_search_m > 0.0 && yield_search_m <= 50.0)) p.push_back("yield_search_m must be in (0, 50]");
+  if (!(yield_max_s >= 0.0)) p.push_back("yield_max_s must be >= 0");
+  if (max_yields < 0) p.push_back("max_yields must be >= 0");
   for (const std::string& s : planner.Validate()) p.push_back("planner: " + s);
   for (const std::string& s : follower.Validate()) p.push_back("follower: " + s);
   return p;
@@ -60,6 +70,9 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
   last_progress_s_ = now_s;
   recoveries_ = 0;
   recovery_start_s_.reset();
+  yield_start_s_.reset();
+  yields_ = 0;
+  waits_ = 0;
   return plan;
 }
 
@@ -67,6 +80,102 @@ void Navigation::cancel() {
   active_ = false;
   follower_.clear();
   recovery_start_s_.reset();
+  yield_start_s_.reset();
+}
+
+namespace {
+
+double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < line.size(); ++i) {
+    const Eigen::Vector2d a = line[i], b = i + 1 < line.size() ? line[i + 1] : line[i];
+    const Eigen::Vector2d ab = b - a;
+    const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
+}
+
+}  // namespace
+
+bool Navigation::rightOfWayWithin(const Eigen::Vector2d& position, double radius) const {
+  for (const Eigen::Vector2d& robot : right_of_way_)
+    if ((robot - position).squaredNorm() <= radius * radius) return true;
+  return false;
+}
+
+bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhead(pose, right_of_way_); }
+
+bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) const {
+  // The direction of the path about 1 m ahead: teammates behind follow the same way, no need to
+  // give way to them.
+  const std::vector<Eigen::Vector2d>& path = follower_.path();
+  Eigen::Vector2d direction = Eigen::Vector2d::Zero();
+  for (size_t i = followed_segment_; i < path.size(); ++i) {
+    direction = path[i] - pose.translation();
+    if (direction.norm() >= 1.0) break;
+  }
+  if (direction.norm() < 1e-6) direction = Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta));
+  const double r2 = options_.yield_radius_m * options_.yield_radius_m;
+  for (const Eigen::Vector2d& robot : robots) {
+    const Eigen::Vector2d to = robot - pose.translation();
+    if (to.squaredNorm() <= r2 && to.dot(direction) > 0.0) return true;
+  }
+  return false;
+}
+
+bool Navigation::rightOfWayOnTheWay() const {
+  for (const Eigen::Vector2d& robot : right_of_way_)
+    if (DistanceToPolyline(yield_ahead_, robot) <= options_.yield_radius_m) return true;
+  return false;
+}
+
+void Navigation::startYield(double now_s, const Pose2D& pose, const Costmap& costmap,
+                            const std::vector<Eigen::Vector2d>& other_robots) {
+  yield_start_s_ = now_s;
+  const GridGeometry& g = costmap.geometry;
+  const int start = g.worldToIndex(pose.translation());
+  // The way ahead: where the teammates with right of way come from, and what they must clear.
+  std::vector<Eigen::Vector2d>& ahead = yield_ahead_;
+  ahead = {pose.translation()};
+  const std::vector<Eigen::Vector2d>& path = follower_.path();
+  double travelled = 0.0;
+  for (size_t i = followed_segment_; i < path.size() && travelled <= options_.yield_search_m; ++i) {
+    if (i > followed_segment_) travelled += (path[i] - path[i - 1]).norm();
+    ahead.push_back(path[i]);
+  }
+  follower_.clear();
+  if (start < 0) return;
+  const std::vector<uint16_t> penalty = planner_.carvedPenalty(costmap, pose.translation(), other_robots);
+  WavefrontOptions wave_options;
+  // Penalties at most triple a step near walls: the search reaches about yield_search_m.
+  wave_options.max_cost = static_cast<uint32_t>(3.0 * options_.yield_search_m / g.resolution_m * kStraightStep);
+  const WavefrontResult wave = ComputeWavefront(g, penalty, {{start, 0, 0}}, wave_options);
+  // The nearest (by travel) cell at least yield_clearance_m off the way ahead; where there is
+  // none (a corridor), being off it by up to that much is worth twice the driving.
+  constexpr double kOffPathWeight = 2.0;
+  const double wanted_off = options_.yield_clearance_m;
+  int best_cell = -1;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (const int cell : wave.order) {
+    if (penalty[static_cast<size_t>(cell)] >= options_.narrow_penalty) continue;
+    const Eigen::Vector2d p = g.indexToWorld(cell);
+    if ((p - pose.translation()).norm() > options_.yield_search_m ||
+        rightOfWayWithin(p, options_.yield_clearance_m))
+      continue;
+    const double off = std::min(wanted_off, DistanceToPolyline(ahead, p));
+    const double travel_m = wave.cost[static_cast<size_t>(cell)] * g.resolution_m / kStraightStep;
+    const double score = travel_m + (off < wanted_off ? 1e3 + kOffPathWeight * (wanted_off - off) : 0.0);
+    if (score < best_score) {
+      best_score = score;
+      best_cell = cell;
+    }
+  }
+  if (best_cell < 0) return;
+  std::vector<Eigen::Vector2d> refuge;
+  for (const int cell : ExtractPath(wave, best_cell)) refuge.push_back(g.indexToWorld(cell));
+  follower_.setPath(refuge, std::nullopt);
+  followed_segment_ = 0;
 }
 
 NavigationStep Navigation::abort(const std::string& reason) {
@@ -121,6 +230,26 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   if (!active_) return step;
   if (!pose.isFinite()) return abort("robot pose is not finite");
 
+  if (yield_start_s_) {
+    if (rightOfWayOnTheWay() && now_s - *yield_start_s_ < options_.yield_max_s) {
+      step.status = NavigationStatus::kRecovering;
+      step.reason = "yielding to a teammate";
+      if (follower_.hasPath()) {
+        const FollowerOutput out = follower_.update(pose, narrowAhead(costmap, pose));
+        followed_segment_ = out.segment;
+        step.carrot = out.carrot;
+        if (!out.reached) step.command = out.command;
+      }
+      return step;
+    }
+    // The way is clear (or the wait is over): back to the goal.
+    yield_start_s_.reset();
+    follower_.clear();
+    last_plan_s_ = -std::numeric_limits<double>::infinity();
+    last_progress_s_ = now_s;
+    best_remaining_m_ = std::numeric_limits<double>::infinity();
+  }
+
   const bool recovering = recovery_start_s_.has_value();
   const bool recovery_over = recovering && now_s - *recovery_start_s_ >= options_.recovery_duration_s;
   const bool blocked = costmap_changed && pathBlockedAhead(costmap, pose, other_robots);
@@ -132,7 +261,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
       follower_.setPath(plan.points, goal_.yaw_rad);
       followed_segment_ = 0;
       step.path_changed = true;
-      if (plan.length_m > best_remaining_m_) best_remaining_m_ = plan.length_m;
+      if (plan.length_m > best_remaining_m_ || !std::isfinite(best_remaining_m_)) best_remaining_m_ = plan.length_m;
     } else if (blocked || follower_.path().empty()) {
       return abort(std::string(ToString(plan.status)) + ": " + plan.reason);
     } else {
@@ -169,6 +298,20 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   if (out.remaining_m < best_remaining_m_ - options_.min_progress_m) {
     best_remaining_m_ = out.remaining_m;
     last_progress_s_ = now_s;
+  } else if (now_s - last_progress_s_ > options_.yield_after_s && yields_ < options_.max_yields &&
+             rightOfWayAhead(pose)) {
+    ++yields_;
+    startYield(now_s, pose, costmap, other_robots);
+    step.status = NavigationStatus::kRecovering;
+    step.reason = "yielding to a teammate";
+    return step;
+  } else if (now_s - last_progress_s_ > options_.progress_timeout_s && waits_ < options_.max_yields &&
+             teammateAhead(pose, other_robots)) {
+    // Queued behind a teammate (or one that has to give way is still clearing it): waiting is
+    // progress of the team; the clock restarts, max_yields times per goal.
+    ++waits_;
+    last_progress_s_ = now_s;
+    step.reason = "waiting for a teammate ahead";
   } else if (now_s - last_progress_s_ > options_.progress_timeout_s) {
     std::ostringstream why;
     why << "no progress for " << options_.progress_timeout_s << " s";

@@ -172,11 +172,13 @@ class NavigatorNode {
     return list;
   }
 
-  // Positions of the other robots heard from recently (carved out of the costmap when planning).
-  std::vector<Eigen::Vector2d> OtherRobots(double now_s) const {
+  // Positions of the other robots heard from recently (carved out of the costmap when planning);
+  // `right_of_way_only`: only those this robot gives way to (lower ids).
+  std::vector<Eigen::Vector2d> OtherRobots(double now_s, bool right_of_way_only = false) const {
     std::vector<Eigen::Vector2d> robots;
     for (const auto& entry : team_)
-      if (std::abs(now_s - entry.second.stamp_s) <= options_.team_state_timeout_s)
+      if (std::abs(now_s - entry.second.stamp_s) <= options_.team_state_timeout_s &&
+          (!right_of_way_only || entry.first < config_.robot_id))
         robots.push_back(entry.second.pose.translation());
     return robots;
   }
@@ -474,6 +476,7 @@ class NavigatorNode {
     if (navigation_.active()) {
       const bool changed = costmap_changed_;
       costmap_changed_ = false;
+      navigation_.setRightOfWay(OtherRobots(now, true));
       const NavigationStep step = navigation_.update(now, *pose, costmap_builder_.costmap(), changed, OtherRobots(now));
       carrot_ = step.carrot;
       if (step.path_changed) PublishPlan();

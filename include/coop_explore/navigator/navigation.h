@@ -27,6 +27,21 @@ struct NavigationOptions {
   double recovery_duration_s = 4.0;
   double recovery_backoff_fraction = 0.3;  // reverse speed during the first half of a recovery
   int max_recoveries = 2;
+  // Right of way between teammates (the lower robot id goes first): a robot without progress for
+  // yield_after_s while a teammate with right of way is within yield_radius_m ahead of it (e.g. the
+  // two meet in a door; not one behind it on the same way) yields: it drives to a refuge within yield_search_m (off its own path ahead, at least
+  // yield_clearance_m from those teammates, not in a narrow passage) and waits there until they are
+  // farther than yield_radius_m from its way ahead (the path it had, from where it stopped, up to
+  // yield_search_m), at most yield_max_s, then replans to its goal; at most max_yields
+  // times per goal (a teammate parked next to the way must not hold it forever). A robot without
+  // progress for progress_timeout_s with any teammate ahead within yield_radius_m is queued, not
+  // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin.
+  double yield_after_s = 3.0;
+  double yield_radius_m = 2.0;
+  double yield_clearance_m = 1.5;
+  double yield_search_m = 4.0;
+  double yield_max_s = 30.0;
+  int max_yields = 3;
   // The robot is in a narrow passage (the follower aligns before driving, slowly) when a cell of
   // the path within narrow_lookahead_m ahead, or the robot's own cell, has at least this penalty.
   // Default: with the default costmap, 0.56 m from an obstacle (e.g. in a 1 m door).
@@ -66,6 +81,10 @@ class Navigation {
   Plan start(const NavigationGoal& goal, const Costmap& costmap, const Pose2D& pose,
              const std::vector<Eigen::Vector2d>& other_robots, double now_s);
   void cancel();
+  // The positions (map frame) of the teammates this robot gives way to, for the following
+  // update() calls.
+  void setRightOfWay(std::vector<Eigen::Vector2d> robots) { right_of_way_ = std::move(robots); }
+  bool yielding() const { return yield_start_s_.has_value(); }
   // One control cycle. `costmap_changed`: the costmap was updated since the previous call.
   NavigationStep update(double now_s, const Pose2D& pose, const Costmap& costmap, bool costmap_changed,
                         const std::vector<Eigen::Vector2d>& other_robots);
@@ -82,6 +101,17 @@ class Navigation {
                         const std::vector<Eigen::Vector2d>& other_robots) const;
   NavigationStep abort(const std::string& reason);
   bool narrowAhead(const Costmap& costmap, const Pose2D& pose) const;
+  // Whether a teammate with right of way is within `radius` of `position`.
+  bool rightOfWayWithin(const Eigen::Vector2d& position, double radius) const;
+  // Whether a teammate with right of way is within yield_radius_m and ahead (along the path).
+  bool rightOfWayAhead(const Pose2D& pose) const;
+  // Whether one of `robots` is within yield_radius_m and ahead (along the path).
+  bool teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) const;
+  // Whether a teammate with right of way is still within yield_radius_m of the way ahead.
+  bool rightOfWayOnTheWay() const;
+  // Starts yielding: the path to the refuge (empty: wait where the robot is).
+  void startYield(double now_s, const Pose2D& pose, const Costmap& costmap,
+                  const std::vector<Eigen::Vector2d>& other_robots);
 
   const NavigationOptions options_;
   Planner planner_;
@@ -95,6 +125,11 @@ class Navigation {
   int recoveries_ = 0;
   std::optional<double> recovery_start_s_;
   size_t followed_segment_ = 0;
+  std::vector<Eigen::Vector2d> right_of_way_;
+  std::optional<double> yield_start_s_;
+  std::vector<Eigen::Vector2d> yield_ahead_;  // the way ahead when the yield started
+  int yields_ = 0;
+  int waits_ = 0;  // progress timeouts excused by a teammate ahead
 };
 
 }  // namespace coop_explore

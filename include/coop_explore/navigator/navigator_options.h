@@ -64,6 +64,12 @@ void VisitParameters(NavigatorOptions& o, Visitor&& visit) {
   visit("recovery_duration_s", n.recovery_duration_s);
   visit("recovery_backoff_fraction", n.recovery_backoff_fraction);
   visit("max_recoveries", n.max_recoveries);
+  visit("yield_after_s", n.yield_after_s);
+  visit("yield_radius_m", n.yield_radius_m);
+  visit("yield_clearance_m", n.yield_clearance_m);
+  visit("yield_search_m", n.yield_search_m);
+  visit("yield_max_s", n.yield_max_s);
+  visit("max_yields", n.max_yields);
   visit("narrow_penalty", n.narrow_penalty);
   visit("narrow_lookahead_m", n.narrow_lookahead_m);
   PlannerOptions& p = n.planner;

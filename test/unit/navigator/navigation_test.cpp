@@ -123,6 +123,60 @@ TEST_F(NavigationTest, ReplansWhenANewObstacleBlocksThePath) {
   EXPECT_EQ(end.status, NavigationStatus::kSucceeded) << end.reason;
 }
 
+// Two robots meet at a door: the one without right of way, making no progress, drives to a
+// refuge off its path and away from the teammate, waits while the teammate is near, and then
+// goes on to its goal.
+TEST_F(NavigationTest, YieldsToATeammateWithRightOfWayThenResumes) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  Navigation nav(options_);
+  Unicycle robot;
+  robot.pose = {6.2, 1.5, M_PI};
+  NavigationGoal goal;
+  goal.position = {2.0, 1.5};
+  ASSERT_TRUE(nav.start(goal, costmap, robot.pose, {}, now_).ok());
+  const std::vector<Eigen::Vector2d> path_ahead = nav.path();
+  const Eigen::Vector2d teammate(4.3, 1.5);  // in the door's other mouth, coming this way
+  nav.setRightOfWay({teammate});
+  // Blocked by the teammate: no progress.
+  NavigationStep step;
+  for (; now_ < options_.yield_after_s + 0.5; now_ += kDt)
+    step = nav.update(now_, robot.pose, costmap, false, {teammate});
+  ASSERT_TRUE(nav.yielding());
+  EXPECT_EQ(step.status, NavigationStatus::kRecovering);
+  EXPECT_NE(step.reason.find("yielding"), std::string::npos) << step.reason;
+  const double wait_end = now_ + 20.0;
+  double min_clearance = 1e9;
+  for (; now_ < wait_end; now_ += kDt) {
+    step = nav.update(now_, robot.pose, costmap, false, {teammate});
+    ASSERT_EQ(step.status, NavigationStatus::kRecovering) << step.reason;
+    robot.step(step.command, kDt);
+    min_clearance = std::min(min_clearance, testing::ClearanceTo(grid_, robot.pose.translation()));
+  }
+  EXPECT_GE((robot.pose.translation() - teammate).norm(), options_.yield_clearance_m - 0.3);
+  double off_path = 1e9;
+  for (const Eigen::Vector2d& p : path_ahead) off_path = std::min(off_path, (p - robot.pose.translation()).norm());
+  EXPECT_GT(off_path, 0.6);  // out of the teammate's way
+  EXPECT_GT(min_clearance, 0.2525);
+  // The teammate has passed: on to the goal.
+  nav.setRightOfWay({});
+  const NavigationStep end = Drive(&nav, &robot, costmap, now_ + 120.0);
+  EXPECT_EQ(end.status, NavigationStatus::kSucceeded) << end.reason;
+  EXPECT_FALSE(nav.yielding());
+}
+
+// A teammate with right of way behind the robot, on the same way, is no reason to yield.
+TEST_F(NavigationTest, DoesNotYieldToATeammateBehind) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  Navigation nav(options_);
+  const Pose2D pose{6.2, 1.5, M_PI};
+  NavigationGoal goal;
+  goal.position = {2.0, 1.5};
+  ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+  nav.setRightOfWay({{7.4, 1.6}});
+  for (; now_ < 2.0 * options_.yield_after_s; now_ += kDt) nav.update(now_, pose, costmap, false, {{7.4, 1.6}});
+  EXPECT_FALSE(nav.yielding());
+}
+
 TEST(NavigationOptions, ValidateIncludesNestedOptions) {
   EXPECT_TRUE(NavigationOptions{}.Validate().empty());
   NavigationOptions bad;
