@@ -21,6 +21,10 @@ static_assert((kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2
                       kStraightStep + 1 <= kFeedAhead && kFeedAhead < kRingSize,
               "the bucket ring must span the dearest step");
 
+// All ones for a blocked cell, else 0: OR-ed into a step's candidate cost it makes the step
+// kUnreached (no improvement) without a branch.
+inline uint32_t Unless(uint16_t p) { return p == kBlocked ? kUnreached : 0u; }
+
 }  // namespace
 
 Wavefront::Wavefront() : ring_(kRingSize), ring_size_(kRingSize, 0) {
@@ -58,15 +62,7 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
                         WavefrontResult* result) {
   const size_t n = graph_.size();
   result->geometry = geometry_;
-  // Blocked cells start at cost 0 so that no relaxation ever improves them (no branch on
-  // blockedness in the inner loop); they are set back to kUnreached at the end.
-  result->cost.resize(n);
-  {
-    uint32_t* const cost = result->cost.data();
-    const uint16_t* const graph = graph_.data();
-    for (size_t i = 0; i < n; ++i) cost[i] = graph[i] == kBlocked ? 0 : kUnreached;
-  }
-  result->label.assign(n, -1);
+  result->cost.assign(n, kUnreached);
   if (options.record_parents)
     result->parent.assign(n, -1);
   else
@@ -82,6 +78,11 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
     starts_.push_back({s.initial_cost, static_cast<int32_t>(i), s.cell, s.label});
   }
   const bool multi = starts_.size() > 1;
+  // Several sources: `label` tracks the owners while running. One source: filled at the end.
+  if (multi)
+    result->label.assign(n, -1);
+  else
+    result->label.clear();
   if (!starts_.empty()) {
     std::sort(starts_.begin(), starts_.end(), [](const Start& a, const Start& b) {
       return a.cost != b.cost ? a.cost < b.cost : a.position < b.position;
@@ -102,20 +103,19 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
       if (cell >= 0 && static_cast<size_t>(cell) < n) settle_mark_[cell] = 0;
   }
 
-  uint32_t* const cost = result->cost.data();
-  int32_t* const label = result->label.data();
-  const uint16_t* const graph = graph_.data();
   if (multi) {  // the wave ran on source positions: back to the sources' labels
-    for (size_t i = 0; i < n; ++i) {
-      if (graph[i] == kBlocked) cost[i] = kUnreached;
-      if (label[i] >= 0) label[i] = sources[static_cast<size_t>(label[i])].label;
+    if (options.record_labels) {
+      for (int32_t& l : result->label)
+        if (l >= 0) l = sources[static_cast<size_t>(l)].label;
+    } else {
+      result->label.clear();
     }
-  } else {  // one source: its label wherever it arrived (not written while running)
+  } else if (options.record_labels) {  // one source: its label wherever it arrived
     const int32_t l = starts_.empty() ? -1 : starts_.front().label;
-    for (size_t i = 0; i < n; ++i) {
-      cost[i] = graph[i] == kBlocked ? kUnreached : cost[i];
-      label[i] = cost[i] != kUnreached ? l : -1;
-    }
+    result->label.resize(n);
+    const uint32_t* const cost = result->cost.data();
+    int32_t* const label = result->label.data();
+    for (size_t i = 0; i < n; ++i) label[i] = cost[i] != kUnreached ? l : -1;
   }
 }
 
@@ -272,28 +272,29 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
         if (pw != kBlocked) relax(c - 1, here + straight[pw & kPenaltyMask], c, owner);
         if (pn != kBlocked) relax(c + width, here + straight[pn & kPenaltyMask], c, owner);
         if (ps != kBlocked) relax(c - width, here + straight[ps & kPenaltyMask], c, owner);
-        if (pe != kBlocked && pn != kBlocked)
-          relax(c + width + 1, here + diagonal[graph[c + width + 1] & kPenaltyMask], c, owner);
-        if (pe != kBlocked && ps != kBlocked)
-          relax(c - width + 1, here + diagonal[graph[c - width + 1] & kPenaltyMask], c, owner);
-        if (pw != kBlocked && pn != kBlocked)
-          relax(c + width - 1, here + diagonal[graph[c + width - 1] & kPenaltyMask], c, owner);
-        if (pw != kBlocked && ps != kBlocked)
-          relax(c - width - 1, here + diagonal[graph[c - width - 1] & kPenaltyMask], c, owner);
+        const auto diagonal_step = [&](int next) {
+          const uint16_t p = graph[next];
+          if (p != kBlocked) relax(next, here + diagonal[p & kPenaltyMask], c, owner);
+        };
+        if (pe != kBlocked && pn != kBlocked) diagonal_step(c + width + 1);
+        if (pe != kBlocked && ps != kBlocked) diagonal_step(c - width + 1);
+        if (pw != kBlocked && pn != kBlocked) diagonal_step(c + width - 1);
+        if (pw != kBlocked && ps != kBlocked) diagonal_step(c - width - 1);
         continue;
       }
-      // Interior: no branch on blockedness. A blocked cell holds cost 0 (never improved); a
-      // diagonal past a blocked corner gets candidate kUnreached (never an improvement).
-      const uint32_t be = pe == kBlocked ? kUnreached : 0, bw = pw == kBlocked ? kUnreached : 0;
-      const uint32_t bn = pn == kBlocked ? kUnreached : 0, bs = ps == kBlocked ? kUnreached : 0;
-      relax(c + 1, here + straight[pe & kPenaltyMask], c, owner);
-      relax(c - 1, here + straight[pw & kPenaltyMask], c, owner);
-      relax(c + width, here + straight[pn & kPenaltyMask], c, owner);
-      relax(c - width, here + straight[ps & kPenaltyMask], c, owner);
-      relax(c + width + 1, (here + diagonal[graph[c + width + 1] & kPenaltyMask]) | be | bn, c, owner);
-      relax(c - width + 1, (here + diagonal[graph[c - width + 1] & kPenaltyMask]) | be | bs, c, owner);
-      relax(c + width - 1, (here + diagonal[graph[c + width - 1] & kPenaltyMask]) | bw | bn, c, owner);
-      relax(c - width - 1, (here + diagonal[graph[c - width - 1] & kPenaltyMask]) | bw | bs, c, owner);
+      // Interior: no branch on blockedness. A step into a blocked cell, or a diagonal past a
+      // blocked corner, gets candidate kUnreached, which improves nothing.
+      const uint32_t be = Unless(pe), bw = Unless(pw), bn = Unless(pn), bs = Unless(ps);
+      const uint16_t pne = graph[c + width + 1], pse = graph[c - width + 1];
+      const uint16_t pnw = graph[c + width - 1], psw = graph[c - width - 1];
+      relax(c + 1, (here + straight[pe & kPenaltyMask]) | be, c, owner);
+      relax(c - 1, (here + straight[pw & kPenaltyMask]) | bw, c, owner);
+      relax(c + width, (here + straight[pn & kPenaltyMask]) | bn, c, owner);
+      relax(c - width, (here + straight[ps & kPenaltyMask]) | bs, c, owner);
+      relax(c + width + 1, (here + diagonal[pne & kPenaltyMask]) | be | bn | Unless(pne), c, owner);
+      relax(c - width + 1, (here + diagonal[pse & kPenaltyMask]) | be | bs | Unless(pse), c, owner);
+      relax(c + width - 1, (here + diagonal[pnw & kPenaltyMask]) | bw | bn | Unless(pnw), c, owner);
+      relax(c - width - 1, (here + diagonal[psw & kPenaltyMask]) | bw | bs | Unless(psw), c, owner);
     }
     pending -= count;
     ring_size[slot] = 0;

@@ -61,6 +61,8 @@ struct WavefrontOptions {
   bool record_parents = true;
   // Fill WavefrontResult::order; off saves time (a sort per cost bucket).
   bool record_order = true;
+  // Fill WavefrontResult::label; off leaves it empty and saves a pass over the grid.
+  bool record_labels = true;
 };
 
 // After an early stop (stop_cell, settle_cells, max_cost) every cell whose cost is at most the
@@ -69,7 +71,8 @@ struct WavefrontOptions {
 struct WavefrontResult {
   GridGeometry geometry;
   std::vector<uint32_t> cost;   // kUnreached where no wave arrived
-  std::vector<int32_t> label;   // label of the settling source, -1 if unreached
+  std::vector<int32_t> label;   // label of the settling source, -1 if unreached (empty if not
+                                // recorded)
   std::vector<int32_t> parent;  // predecessor cell, -1 at sources (empty if not recorded)
   std::vector<int> order;       // settled cells by increasing cost, equal cost by increasing
                                 // index (empty if not recorded)

@@ -6,12 +6,14 @@
 namespace coop_explore {
 namespace {
 
-// A wave on the grid prepared in `wavefront` into *result: costs and labels only.
+// A wave on the grid prepared in `wavefront` into *result: costs (and labels if asked) only.
 void Wave(Wavefront* wavefront, const std::vector<WavefrontSource>& sources,
-          const std::vector<int>& settle_cells, uint32_t max_cost, WavefrontResult* result) {
+          const std::vector<int>& settle_cells, uint32_t max_cost, WavefrontResult* result,
+          bool labels = false) {
   WavefrontOptions options;
   options.record_parents = false;
   options.record_order = false;
+  options.record_labels = labels;
   options.max_cost = max_cost;
   options.settle_cells = settle_cells;
   wavefront->compute(sources, options, result);
@@ -155,7 +157,7 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     std::sort(robots.begin(), robots.end());
     std::vector<WavefrontSource> sources;
     for (const auto& [id, cell] : robots) sources.push_back({cell, id, 0});
-    Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other);
+    Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other, true);
     in.multiwave_owner = AtFrontierCells(in, other.label);
   }
   const std::vector<uint32_t> unreached(static_cast<size_t>(in.frontier_cell_count), kUnreached);

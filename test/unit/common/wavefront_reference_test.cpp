@@ -154,6 +154,10 @@ TEST(WavefrontReference, FullWaveMatchesTheReferenceExactly) {
     ASSERT_EQ(r.cost, ref.cost) << what;
     ASSERT_EQ(r.label, ref.label) << what;
     ASSERT_TRUE(r.parent.empty() && r.order.empty()) << what;
+    lean.record_labels = false;
+    reused.compute(sources, lean, &r);
+    ASSERT_EQ(r.cost, ref.cost) << what;
+    ASSERT_TRUE(r.label.empty()) << what;
   }
 }
 
