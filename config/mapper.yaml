@@ -38,6 +38,8 @@ local_search_window_rad: 0.2  # [rad] rotation search window
 match_max_range_m: 12.0  # [m] returns farther than this are not used for matching
 match_point_spacing_m: 0.1  # [m] scan points used for matching are thinned to this spacing
 min_match_score: 0.35  # [1] a front-end match scoring below this keeps the odometry estimate
+front_end_max_correction_m: 0.15  # [m] a front-end match moving the keyframe further than this from its odometry prediction (previous keyframe + odometry) is refused as a wrong match (thin walls seen from both sides)
+front_end_max_correction_rad: 0.15  # [rad] ... or turning it more than this
 odom_sigma_xy_m: 0.02  # [m] odometry edge noise: sigma_xy = this + odom_sigma_xy_per_m * distance
 odom_sigma_xy_per_m: 0.1  # [m/m] odometry translation noise per metre travelled
 odom_sigma_theta_rad: 0.01  # [rad] odometry heading noise: sigma = this + per_rad * turn + per_m * distance

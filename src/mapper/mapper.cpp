@@ -56,6 +56,8 @@ std::vector<std::string> MapperOptions::Validate() const {
   positive(match_max_range_m, "match_max_range_m");
   non_negative(match_point_spacing_m, "match_point_spacing_m");
   fraction(min_match_score, "min_match_score");
+  positive(front_end_max_correction_m, "front_end_max_correction_m");
+  positive(front_end_max_correction_rad, "front_end_max_correction_rad");
   positive(odom_sigma_xy_m, "odom_sigma_xy_m");
   non_negative(odom_sigma_xy_per_m, "odom_sigma_xy_per_m");
   positive(odom_sigma_theta_rad, "odom_sigma_theta_rad");
@@ -343,6 +345,20 @@ void Mapper::FrontEnd(int id) {
                               window.linear_m + options_.matcher.field_max_distance_m);
   const MatchResult m = matcher_.Match(field, node.points, prior, window);
   if (!m.success || m.score < options_.min_match_score) return;  // keep the odometry estimate
+  // Plausibility: the match may not move the keyframe far from its odometry prediction.
+  const auto& chain = chains_[static_cast<size_t>(r)];
+  if (node.keyframe.seq > 0) {
+    const auto previous = chain.find(node.keyframe.seq - 1);
+    if (previous != chain.end()) {
+      const Node& p = nodes_[static_cast<size_t>(previous->second)];
+      const Pose2D predicted = EstimateOf(previous->second) * Between(p.keyframe.odom_pose, node.keyframe.odom_pose);
+      if ((m.pose.translation() - predicted.translation()).norm() > options_.front_end_max_correction_m ||
+          std::abs(NormalizeAngle(m.pose.theta - predicted.theta)) > options_.front_end_max_correction_rad) {
+        ++implausible_matches_;
+        return;
+      }
+    }
+  }
   graph_.setPose(id, m.pose);
   const int anchor = neighbours.front();
   PoseGraphEdge e;
@@ -519,6 +535,7 @@ MapperStats Mapper::Stats() const {
   st.loop_closures = loop_closures_;
   st.rejected_loop_closures = rejected_loop_closures_;
   st.optimizations = optimizations_;
+  st.implausible_matches = implausible_matches_;
   return st;
 }
 

@@ -60,6 +60,8 @@ std::vector<Ref> Table(MapperOptions* o, MapperNodeOptions* n) {
       {"match_max_range_m", &o->match_max_range_m},
       {"match_point_spacing_m", &o->match_point_spacing_m},
       {"min_match_score", &o->min_match_score},
+      {"front_end_max_correction_m", &o->front_end_max_correction_m},
+      {"front_end_max_correction_rad", &o->front_end_max_correction_rad},
       {"odom_sigma_xy_m", &o->odom_sigma_xy_m},
       {"odom_sigma_xy_per_m", &o->odom_sigma_xy_per_m},
       {"odom_sigma_theta_rad", &o->odom_sigma_theta_rad},

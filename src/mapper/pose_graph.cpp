@@ -33,23 +33,44 @@ Eigen::Matrix3d SqrtInformation(const Eigen::Matrix3d& information) {
   return information.diagonal().cwiseMax(1e-9).cwiseSqrt().asDiagonal();
 }
 
-// SPA residual of one edge: the measured relative pose against the estimated one, in `from`.
-struct RelativePoseError {
-  RelativePoseError(const Pose2D& z, const Eigen::Matrix3d& sqrt_info) : z_(z), sqrt_info_(sqrt_info) {}
+// SPA residual of one edge: the measured relative pose against the estimated one, in `from`'s
+// frame, whitened by the square root information; analytic Jacobians (automatic derivatives cost
+// about twice as much on the large graphs).
+class RelativePoseCost : public ceres::SizedCostFunction<3, 3, 3> {
+ public:
+  RelativePoseCost(const Pose2D& z, const Eigen::Matrix3d& sqrt_info) : z_(z), sqrt_info_(sqrt_info) {}
 
-  template <typename T>
-  bool operator()(const T* a, const T* b, T* residual) const {
-    const T c = ceres::cos(a[2]), s = ceres::sin(a[2]);
-    const T dx = b[0] - a[0], dy = b[1] - a[1];
-    Eigen::Matrix<T, 3, 1> e;
-    e(0) = c * dx + s * dy - T(z_.x);
-    e(1) = -s * dx + c * dy - T(z_.y);
-    e(2) = WrapAngle(b[2] - a[2] - T(z_.theta));
-    Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residual);
-    r = sqrt_info_.cast<T>() * e;
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* a = parameters[0];
+    const double* b = parameters[1];
+    const double c = std::cos(a[2]), s = std::sin(a[2]);
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const Eigen::Vector3d e(c * dx + s * dy - z_.x, -s * dx + c * dy - z_.y,
+                            WrapAngle(b[2] - a[2] - z_.theta));
+    Eigen::Map<Eigen::Vector3d> r(residuals);
+    r = sqrt_info_ * e;
+    if (!jacobians) return true;
+    using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+    if (jacobians[0]) {
+      RowMajor3 j;
+      j << -c, -s, -s * dx + c * dy,
+            s, -c, -c * dx - s * dy,
+            0, 0, -1;
+      Eigen::Map<RowMajor3> out(jacobians[0]);
+      out = sqrt_info_ * j;
+    }
+    if (jacobians[1]) {
+      RowMajor3 j;
+      j << c, s, 0,
+          -s, c, 0,
+           0, 0, 1;
+      Eigen::Map<RowMajor3> out(jacobians[1]);
+      out = sqrt_info_ * j;
+    }
     return true;
   }
 
+ private:
   const Pose2D z_;
   const Eigen::Matrix3d sqrt_info_;
 };
@@ -111,8 +132,7 @@ OptimizationSummary PoseGraph::Optimize() {
   bool loss_used = false;
   for (const PoseGraphEdge& e : edges_) {
     if (!e.active) continue;
-    auto* cost = new ceres::AutoDiffCostFunction<RelativePoseError, 3, 3, 3>(
-        new RelativePoseError(e.measurement, SqrtInformation(e.information)));
+    auto* cost = new RelativePoseCost(e.measurement, SqrtInformation(e.information));
     ceres::LossFunction* loss = nullptr;
     if (e.type == EdgeType::kLoopClosure) {
       loss = loop_loss;

@@ -282,13 +282,6 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
       if (est) se += (est->translation() - truth.translation()).squaredNorm();
       se_odom += ((starts[i] * runs[i].keyframe_odom[k]).translation() - truth.translation()).squaredNorm();
     }
-    if (getenv("COOP_BENCH_TRACE"))
-      for (size_t k = 0; k < runs[i].keyframe_truth.size(); ++k) {
-        const auto& [seq, truth] = runs[i].keyframe_truth[k];
-        const auto est = m0.KeyframePose(i, seq);
-        std::fprintf(stderr, "TRACE %s %d %u truth %.2f %.2f err %.3f %.3f %.3f\n", world_name.c_str(), i, seq, truth.x, truth.y,
-                     est->x - truth.x, est->y - truth.y, NormalizeAngle(est->theta - truth.theta));
-      }
     const double cnt = std::max<size_t>(1, runs[i].keyframe_truth.size());
     const double rmse = std::sqrt(se / cnt);
     worst_rmse = std::max(worst_rmse, rmse);
@@ -351,7 +344,13 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
   Stats optimization_ms;
   std::vector<float> ranges;
   const auto t_all = Clock::now();
+  Stats map_ms;  // Map() every 2 s of sim time, as the node publishes it
   for (size_t t = 0; static_cast<int>(mapper.Stats().total_keyframes) < target; ++t) {
+    if (t % 20 == 19) {
+      const auto t0 = Clock::now();
+      const OccupancyGrid published = mapper.Map();
+      map_ms.add(Ms(t0));
+    }
     bool any = false;
     for (int i = 0; i < n; ++i) {
       if (t >= truth[i].size()) continue;
@@ -400,10 +399,12 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
                 "{\"keyframes\": %u, \"loop_closures\": %u, \"optimizations\": %u, "
                 "\"optimization_ms_mean_above_80pct\": %.2f, \"optimization_ms_max_above_80pct\": %.2f, "
                 "\"optimization_ms_final\": %.2f, \"grid_rebuild_ms\": %.1f, "
-                "\"memory_bytes_per_1000_keyframes_without_grid\": %.0f, \"grid_bytes\": %zu, \"build_s\": %.1f}",
+                "\"memory_bytes_per_1000_keyframes_without_grid\": %.0f, \"grid_bytes\": %zu, \"build_s\": %.1f, "
+                "\"map_ms_mean\": %.2f, \"map_ms_max\": %.2f, \"redrawn_keyframes\": %lu}",
                 st.total_keyframes, st.loop_closures, st.optimizations, optimization_ms.mean(),
                 optimization_ms.max(), warm_ms, rebuild_ms,
-                (bytes - grid_bytes) * 1000.0 / std::max<uint32_t>(1, st.total_keyframes), grid_bytes, build_s);
+                (bytes - grid_bytes) * 1000.0 / std::max<uint32_t>(1, st.total_keyframes), grid_bytes, build_s,
+                map_ms.mean(), map_ms.max(), static_cast<unsigned long>(mapper.redrawnKeyframes()));
   return buf;
 }
 

@@ -37,6 +37,12 @@ struct MapperOptions {
   double match_point_spacing_m = 0.1;
   // A front-end match below this score keeps the odometry estimate.
   double min_match_score = 0.35;
+  // A front-end match that moves the keyframe further than this from where its robot's previous
+  // keyframe and the odometry put it also keeps the odometry estimate: a keyframe's odometry
+  // error is a few cm, and larger jumps are wrong matches (the far face of a thin wall matched to
+  // the near face seen before passing a door).
+  double front_end_max_correction_m = 0.15;
+  double front_end_max_correction_rad = 0.15;
   // Odometry edge noise: sigma_xy = a + b * distance, sigma_theta = c + d * |turn| + e * distance.
   double odom_sigma_xy_m = 0.02;
   double odom_sigma_xy_per_m = 0.1;
@@ -115,6 +121,8 @@ struct MapperStats {
   uint32_t loop_closures = 0;
   uint32_t rejected_loop_closures = 0;
   uint32_t optimizations = 0;
+  // Front-end matches refused as implausible (front_end_max_correction_*).
+  uint32_t implausible_matches = 0;
   // Gaps in the senders' seq: (robot, first missing seq of a gap), ascending.
   std::vector<std::pair<int, uint32_t>> gaps;
 };
@@ -241,6 +249,7 @@ class Mapper {
   bool optimize_now_ = false;
   bool grid_stale_ = false;
   uint64_t redrawn_keyframes_ = 0;
+  uint32_t implausible_matches_ = 0;
   uint64_t map_revision_ = 0;
   uint32_t loop_closures_ = 0;
   uint32_t rejected_loop_closures_ = 0;
