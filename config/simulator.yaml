@@ -2,8 +2,11 @@
 # start_paused come from launch/simulator.launch arguments; the robot, laser and odometry models
 # come from the world YAML (worlds/README.md), the entries below override them for all robots.
 
-# Fixed simulation step [s]; /clock is published after every step.
+# Fixed simulation step [s].
 step_s: 0.01
+# /clock is published every this much sim time [s] (whole steps, at most 0.1) and whenever the
+# simulator pauses or waits for the nodes. Every node wakes for each /clock message.
+clock_period_s: 0.01
 # Rate of odom, tf odom->base_link and base_pose_ground_truth [Hz] (rounded to whole steps).
 odom_rate_hz: 20.0
 # Largest motion of a footprint corner per collision check, in cells (< 1: no tunnelling).

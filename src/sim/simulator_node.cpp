@@ -48,6 +48,8 @@ struct NodeOptions {
   // Lockstep: the clock waits for the nodes' progress on /sim/progress (ProgressSync).
   bool lockstep = false;
   ProgressSyncOptions sync;
+  // /clock is published every this much sim time (whole steps), and whenever the loop waits.
+  double clock_period_s = 0.01;
   SimulatorOptions sim;
 
   std::vector<std::string> Validate() const {
@@ -59,6 +61,9 @@ struct NodeOptions {
       problems.push_back("~robot_model '" + robot_model + "' is unknown (pioneer3at, pioneer3dx)");
     if (!(odometry_noise_scale >= 0.0)) problems.push_back("~odometry_noise_scale must be >= 0");
     for (const std::string& p : sync.Validate()) problems.push_back(p);
+    if (!(std::isfinite(clock_period_s) && clock_period_s >= sim.step_s - 1e-9 &&
+          clock_period_s <= 0.1 + 1e-9))
+      problems.push_back("~clock_period_s must be in [step_s, 0.1] s");
     if (lockstep && sim.odom_rate_hz > 0.0 && sync.lag_s < 1.0 / sim.odom_rate_hz - 1e-9)
       problems.push_back("~lockstep_lag_s (" + std::to_string(sync.lag_s) +
                          " s) must be >= the odometry period 1/odom_rate_hz (" +
@@ -91,6 +96,7 @@ NodeOptions ReadOptions(const ros::NodeHandle& pnh) {
   pnh.param("lockstep", o.lockstep, o.lockstep);
   pnh.param("lockstep_lag_s", o.sync.lag_s, o.sync.lag_s);
   pnh.param("lockstep_timeout_s", o.sync.timeout_s, o.sync.timeout_s);
+  pnh.param("clock_period_s", o.clock_period_s, o.clock_period_s);
   pnh.param("step_s", o.sim.step_s, o.sim.step_s);
   pnh.param("odom_rate_hz", o.sim.odom_rate_hz, o.sim.odom_rate_hz);
   pnh.param("collision_substep_cells", o.sim.collision_substep_cells,
@@ -153,7 +159,9 @@ class SimulatorNode {
         paused_(options.start_paused),
         step_ns_(static_cast<uint64_t>(std::llround(sim_->options().step_s * 1e9))),
         lockstep_(options.lockstep),
-        sync_(options.sync) {
+        sync_(options.sync),
+        clock_every_steps_(static_cast<uint64_t>(
+            std::max(1LL, std::llround(options.clock_period_s / sim_->options().step_s)))) {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>(kClockTopic, 10);
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>(kMapTopic, 1, true);
     starts_pub_ = nh_.advertise<std_msgs::String>(kStartPosesTopic, 1, true);
@@ -209,6 +217,7 @@ class SimulatorNode {
     while (ros::ok()) {
       queue->callAvailable(ros::WallDuration(0.0));
       if (paused_) {
+        PublishClock();
         queue->callAvailable(ros::WallDuration(0.01));
         ResetPacing();
         continue;
@@ -261,6 +270,7 @@ class SimulatorNode {
     if (!lockstep_) return true;
     const int64_t next_ns = static_cast<int64_t>((sim_->stepCount() + 1) * step_ns_);
     if (sync_.MayAdvanceTo(next_ns)) return true;
+    PublishClock();  // the nodes' timers due now must fire: they may be what the clock waits for
     const ros::WallTime start = ros::WallTime::now();
     while (!sync_.MayAdvanceTo(next_ns) && ros::ok() && !paused_) {
       for (const std::string& node : sync_.DropSilent(next_ns, ros::WallTime::now().toSec()))
@@ -281,9 +291,7 @@ class SimulatorNode {
   void StepOnce() {
     const std::vector<int> contacts = sim_->Step();
     const ros::Time now = StepTime(sim_->stepCount(), step_ns_);
-    rosgraph_msgs::Clock clock;
-    clock.clock = now;
-    clock_pub_.publish(clock);
+    if (sim_->stepCount() % clock_every_steps_ == 0) PublishClock();
     for (const int i : contacts) {
       std_msgs::Bool msg;
       msg.data = true;
@@ -298,6 +306,15 @@ class SimulatorNode {
       sim_->Scan(i, &p.scan_msg.ranges);
       p.scan.publish(p.scan_msg);
     }
+  }
+
+  // /clock at the current step, unless it is out already.
+  void PublishClock() {
+    if (clock_published_step_ == sim_->stepCount()) return;
+    clock_published_step_ = sim_->stepCount();
+    rosgraph_msgs::Clock clock;
+    clock.clock = StepTime(sim_->stepCount(), step_ns_);
+    clock_pub_.publish(clock);
   }
 
   void PublishOdometry(const ros::Time& now) {
@@ -354,6 +371,7 @@ class SimulatorNode {
       res.message = "the simulation is running: call /sim/pause first";
     } else {
       for (uint32_t k = 0; k < req.steps && ros::ok(); ++k) StepOnce();
+      PublishClock();
       res.success = true;
       res.message = "advanced " + std::to_string(req.steps) + " steps";
     }
@@ -368,6 +386,8 @@ class SimulatorNode {
   const uint64_t step_ns_;
   const bool lockstep_;
   ProgressSync sync_;
+  const uint64_t clock_every_steps_;
+  uint64_t clock_published_step_ = ~0ull;
   double waited_s_ = 0.0, next_wait_report_s_ = 60.0;
   ros::Publisher clock_pub_, map_pub_, starts_pub_;
   std::vector<Publishers> publishers_;
