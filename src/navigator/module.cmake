@@ -30,9 +30,9 @@ coop_add_bench(planner SOURCES test/bench/planner_bench.cpp LIBS coop_navigator)
 
 # rostests with the simulator and the operator (ground truth stands in for the mapper).
 if("sim" IN_LIST COOP_MODULES AND "operator" IN_LIST COOP_MODULES AND TARGET navigator)
-  # Both fail today: the operator refuses to drive through the 0.95 m hospital doors, so goal 1 of
-  # the hospital run times out and the 5 robots do not all pass the door (issue 4's note). Not
-  # registered until that is fixed; run by hand: rostest coop_explore navigator_hospital.test
-  # coop_add_rostest(test/integration/navigator_hospital.test DEPENDENCIES navigator)
+  coop_add_rostest(test/integration/navigator_hospital.test DEPENDENCIES navigator)
+  # The 5 robots through one door get across with the right-of-way rule, but not yet reliably
+  # within the time bound on a loaded machine (issue 4's note). Not registered until they do; run by
+  # hand: rostest coop_explore navigator_door.test
   # coop_add_rostest(test/integration/navigator_door.test DEPENDENCIES navigator)
 endif()

@@ -20,7 +20,6 @@ coop_add_bench(operator SOURCES test/bench/operator_bench.cpp LIBS coop_operator
 
 if(TARGET simulator)
   coop_add_rostest(test/integration/operator_wall.test DEPENDENCIES operator simulator)
-  # operator_head_on.test ends in contact in about half the runs (the operator does not predict
-  # other robots' motion; see issue 4's note). Not registered until that is fixed, so CI stays a
-  # true signal; run it by hand: rostest coop_explore operator_head_on.test
+  # Two robots head-on: the operators keep the moving-obstacle margin and pass on the right.
+  coop_add_rostest(test/integration/operator_head_on.test DEPENDENCIES operator simulator)
 endif()

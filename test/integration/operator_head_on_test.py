@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """rostest of the operator in the simulator: two robots 5 m apart on one line, facing each other,
-both commanded straight ahead (avoid mode) through `cmd` for 20 s of simulated time at speed 10
+both commanded straight ahead (avoid mode) through `cmd` for 20 s of simulated time in lockstep
 (the first encounter).
 They must avoid each other or stop: no collision, and both drove."""
 
