@@ -3,11 +3,9 @@
 // (one core; other load on the machine inflates it little), the machine and load noted.
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
-#include <fstream>
 #include <random>
-#include <string>
 
+#include "bench_machine.h"
 #include "coop_explore/navigator/costmap_builder.h"
 #include "coop_explore/navigator/planner.h"
 
@@ -15,21 +13,8 @@ using namespace coop_explore;
 
 namespace {
 
-// Process CPU time in ms.
-double CpuMs() {
-  timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
+using bench::CpuMs;
 double Ms(double t0) { return CpuMs() - t0; }
-
-std::string Cpu() {
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(cpu, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
 
 // A building: a grid of 8 m rooms with 1 m doors in every wall, and random clutter.
 OccupancyGrid Building(int side, std::mt19937& rng) {
@@ -116,10 +101,8 @@ int main() {
                 first ? "" : ", ", side * side, build_ms, incremental_ms, wave_ms, plan_ms, length, near_ms);
     first = false;
   }
-  double load = -1.0;
-  std::ifstream("/proc/loadavg") >> load;
   std::printf("], \"machine\": {\"cpu\": \"%s\", \"load_1min\": %.2f, "
               "\"timing\": \"best of repeats, process CPU time, one core\"}}\n",
-              Cpu().c_str(), load);
+              bench::CpuModel().c_str(), bench::LoadAverage1Min());
   return 0;
 }

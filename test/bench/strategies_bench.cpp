@@ -7,9 +7,7 @@
 // process CPU time of the same (what it costs on one core, whatever else runs). Median of 5 runs.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
-#include <fstream>
 #include <random>
 #include <string>
 #include <thread>
@@ -19,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "bench_machine.h"
 #include "coop_explore/navigator/strategies/builtin_strategies.h"
 
 using namespace coop_explore;
@@ -30,13 +29,7 @@ constexpr int kRuns = 5;
 double Ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
-// CPU time of this (single-threaded) process: what a decision costs on one core, whatever else
-// runs on the machine.
-double CpuMs() {
-  timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
+using bench::CpuMs;
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -113,18 +106,10 @@ Costmap PartialCostmap(const World& w, double known_radius_m) {
 }
 
 std::string Machine() {
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line, model = "unknown";
-  while (std::getline(cpu, line))
-    if (line.rfind("model name", 0) == 0) {
-      model = line.substr(line.find(':') + 2);
-      break;
-    }
-  double load = -1.0;
-  std::ifstream("/proc/loadavg") >> load;
   char buffer[256];
   std::snprintf(buffer, sizeof(buffer), "{\"cpu\": \"%s\", \"cores\": %u, \"load_1min\": %.2f}",
-                model.c_str(), std::thread::hardware_concurrency(), load);
+                bench::CpuModel().c_str(), std::thread::hardware_concurrency(),
+                bench::LoadAverage1Min());
   return buffer;
 }
 

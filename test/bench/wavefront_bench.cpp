@@ -8,22 +8,16 @@
 //   set_grid_ms: Wavefront::setGrid (once per costmap, shared by all waves on it).
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
-#include <fstream>
 #include <random>
-#include <string>
 
+#include "bench_machine.h"
 #include "coop_explore/common/wavefront.h"
 
 using namespace coop_explore;
 
 namespace {
 
-double CpuMs() {
-  timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
+using bench::CpuMs;
 
 template <typename F>
 double BestMs(F&& f) {
@@ -36,22 +30,12 @@ double BestMs(F&& f) {
   return best;
 }
 
-std::string Cpu() {
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(cpu, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
-
 }  // namespace
 
 int main() {
-  double load = -1.0;
-  std::ifstream("/proc/loadavg") >> load;
   std::printf("{\"benchmark\": \"wavefront\", \"machine\": {\"cpu\": \"%s\", \"load_1min\": %.2f, "
               "\"timing\": \"best of 5, process CPU time, one core\"}, \"results\": [",
-              Cpu().c_str(), load);
+              bench::CpuModel().c_str(), bench::LoadAverage1Min());
   bool first = true;
   for (int side : {1000, 2000}) {
     for (bool cluttered : {false, true}) {
