@@ -85,9 +85,11 @@ class MapperNode {
   }
 
   // Lockstep (simulation): every scan received so far is dealt with, except those waiting for tf.
+  // The oldest waiting one is owed; its tf comes with the clock's next steps, so the clock may go
+  // on to its successor (holding it at the waiting scan's stamp stalled on a missing tf sample).
   void ReportScanProgress() {
     if (!pending_scans_.empty())
-      progress_.Done("scan", pending_scans_.front()->header.stamp);
+      progress_.Done("scan", SimProgressReporter::NextScan(*pending_scans_.front()));
     else if (!last_scan_until_.isZero())
       progress_.Done("scan", last_scan_until_);
   }
