@@ -294,11 +294,32 @@ std::vector<int> Mapper::ChainNeighbours(int robot_id, uint32_t seq, int count) 
   return out;
 }
 
-std::vector<Eigen::Vector2d> Mapper::MapPoints(const std::vector<int>& nodes) const {
+std::vector<Eigen::Vector2d> Mapper::MapPoints(const std::vector<int>& nodes, const Node& scan,
+                                               const Pose2D& prior, const SearchWindow& window) const {
+  // Where the scan's points can land: their box at the prior turned by -, 0 and + the angular
+  // window, grown by the linear window, the arc's bulge and the field's reach. Map points farther
+  // out cannot change the score of any candidate pose, so the field is built without them.
+  const double reach = window.linear_m + options_.matcher.field_max_distance_m +
+                       scan.max_point_range_m * (1.0 - std::cos(window.angular_rad)) +
+                       2.0 * options_.matcher.field_resolution_m;
+  Eigen::Vector2d lo = prior.translation(), hi = prior.translation();
+  for (double turn : {-window.angular_rad, 0.0, window.angular_rad}) {
+    const Pose2D pose{prior.x, prior.y, prior.theta + turn};
+    for (const auto& p : scan.points) {
+      const Eigen::Vector2d q = pose * p;
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  }
+  lo.array() -= reach;
+  hi.array() += reach;
   std::vector<Eigen::Vector2d> points;
   for (int n : nodes) {
     const Pose2D& pose = EstimateOf(n);
-    for (const auto& p : nodes_[static_cast<size_t>(n)].points) points.push_back(pose * p);
+    for (const auto& p : nodes_[static_cast<size_t>(n)].points) {
+      const Eigen::Vector2d q = pose * p;
+      if (q.x() >= lo.x() && q.y() >= lo.y() && q.x() <= hi.x() && q.y() <= hi.y()) points.push_back(q);
+    }
   }
   return points;
 }
@@ -341,7 +362,7 @@ void Mapper::FrontEnd(int id) {
   if (neighbours.empty()) return;
   const Pose2D prior = EstimateOf(id);
   const SearchWindow window{options_.local_search_window_m, options_.local_search_window_rad};
-  const LikelihoodField field(options_.matcher, MapPoints(neighbours),
+  const LikelihoodField field(options_.matcher, MapPoints(neighbours, node, prior, window),
                               window.linear_m + options_.matcher.field_max_distance_m);
   const MatchResult m = matcher_.Match(field, node.points, prior, window);
   if (!m.success || m.score < options_.min_match_score) return;  // keep the odometry estimate
@@ -414,7 +435,7 @@ void Mapper::LoopClosures(int id) {
                   local.end());
     }
     if (local.empty()) continue;
-    const LikelihoodField field(options_.matcher, MapPoints(local),
+    const LikelihoodField field(options_.matcher, MapPoints(local, node, estimate, window),
                                 window.linear_m + options_.matcher.field_max_distance_m);
     const MatchResult m = matcher_.Match(field, node.points, estimate, window);
     if (!m.success || m.degenerate || m.score < options_.loop_min_score) continue;

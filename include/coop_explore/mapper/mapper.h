@@ -221,7 +221,10 @@ class Mapper {
 
   int Insert(Keyframe keyframe);
   std::vector<int> ChainNeighbours(int robot_id, uint32_t seq, int count) const;
-  std::vector<Eigen::Vector2d> MapPoints(const std::vector<int>& nodes) const;
+  // The matching points of `nodes` in map, those that a match of `scan` around `prior` within
+  // `window` can reach.
+  std::vector<Eigen::Vector2d> MapPoints(const std::vector<int>& nodes, const Node& scan,
+                                         const Pose2D& prior, const SearchWindow& window) const;
   void FrontEnd(int node);
   void LoopClosures(int node);
   void AddLoopEdge(const PendingClosure& closure);
