@@ -57,9 +57,10 @@ struct Plan {
 // Plans optimal paths on a Costmap, on the graph and integer cost model of the common wavefront
 // (8-connected, Euclidean steps weighted by the penalty, no corner cutting): A* with the octile
 // distance (a consistent heuristic on that graph) finds a path of exactly the cost the wavefront
-// would give, settling far fewer cells. When the goal is blocked or not reached, one
-// ComputeWavefront from the start gives every reachable cell, and the goal moves to the nearest of
-// them within goal_search_radius_m (or is refused).
+// would give, settling far fewer cells (its tie-breaking among equal-cost paths is last-in
+// first-out per key, so a plan is a function of its inputs). When the goal is blocked or not
+// reached, one wave from the start (on a reused Wavefront) gives every reachable cell, and the goal
+// moves to the nearest of them within goal_search_radius_m (or is refused).
 // Keeps scratch buffers between calls (no other state): not thread-safe.
 class Planner {
  public:
