@@ -98,8 +98,8 @@ std::vector<uint16_t> Planner::carvedPenalty(const Costmap& costmap, const Eigen
 bool Planner::searchAStar(const GridGeometry& g, const std::vector<uint16_t>& penalty, int start,
                           int goal, std::vector<int>* cells, uint32_t* cost) {
   const size_t n = static_cast<size_t>(g.size());
-  if (nodes_.size() != n || generation_ >= std::numeric_limits<uint32_t>::max() - 2) {
-    nodes_.assign(n, Node{0, 0, -1, 0});
+  if (nodes_.size() != n || generation_ >= (std::numeric_limits<uint32_t>::max() >> 3) - 2) {
+    nodes_.assign(n, Node{0, 0});
     generation_ = 0;
   }
   generation_ += 2;
@@ -116,7 +116,7 @@ bool Planner::searchAStar(const GridGeometry& g, const std::vector<uint16_t>& pe
   queue.clear();
   const uint32_t start_f = Octile(g.cellX(start) - gx, g.cellY(start) - gy);
   queue.startAt(start_f);
-  nodes_[static_cast<size_t>(start)] = Node{0, open, -1, start_f};
+  nodes_[static_cast<size_t>(start)] = Node{0, open << 3};
   queue.push(start_f, start);
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
@@ -132,20 +132,22 @@ bool Planner::searchAStar(const GridGeometry& g, const std::vector<uint16_t>& pe
     const int cell = queue.pop(&f);
     const size_t c = static_cast<size_t>(cell);
     Node& here = nodes[c];
-    if (here.stamp == closed) continue;  // stale entry
-    // here.f = here.g + octile(cell): an entry of another key is stale (its cost improved since).
-    if (here.f != f) continue;
-    const uint32_t g_here = here.g;
+    if ((here.tag >> 3) == closed) continue;  // stale entry
     // cell / width without an integer division (exact after the correction).
     int cy = static_cast<int>(static_cast<double>(cell) * inverse_width);
     if (cy * width > cell) --cy;
     if ((cy + 1) * width <= cell) ++cy;
     const int cx = cell - cy * width;
-    here.stamp = closed;
+    const uint32_t g_here = here.g;
+    if (g_here + Octile(cx - gx, cy - gy) != f) continue;  // stale entry (cost improved since)
+    here.tag = (closed << 3) | (here.tag & 7);
     if (cell == goal) {
       *cost = g_here;
       cells->clear();
-      for (int k = goal; k >= 0; k = nodes[static_cast<size_t>(k)].parent) cells->push_back(k);
+      for (int k = goal;; k -= offsets[nodes[static_cast<size_t>(k)].tag & 7]) {
+        cells->push_back(k);
+        if (k == start) break;
+      }
       std::reverse(cells->begin(), cells->end());
       return true;
     }
@@ -155,15 +157,15 @@ bool Planner::searchAStar(const GridGeometry& g, const std::vector<uint16_t>& pe
       const int next = cell + offsets[k];
       const uint16_t p = pen[next];
       Node& there = nodes[next];
-      if (there.stamp == closed || p == kBlocked) continue;
+      const uint32_t there_stamp = there.tag >> 3;
+      if (there_stamp == closed || p == kBlocked) continue;
       if (k >= 4 && (pen[cell + kDx[k]] == kBlocked || pen[cell + kDy[k] * width] == kBlocked))
         continue;  // no corner cutting, as the wavefront
       const uint32_t candidate =
           g_here + (k < 4 ? straight_cost_ : diagonal_cost_)[std::min<uint16_t>(p, kMaxPenalty)];
-      if (there.stamp != open || candidate < there.g) {
-        const uint32_t f_next = candidate + Octile(cx + kDx[k] - gx, cy + kDy[k] - gy);
-        there = Node{candidate, open, cell, f_next};
-        queue.push(f_next, next);
+      if (there_stamp != open || candidate < there.g) {
+        there = Node{candidate, (open << 3) | static_cast<uint32_t>(k)};
+        queue.push(candidate + Octile(cx + kDx[k] - gx, cy + kDy[k] - gy), next);
       }
     }
   }

@@ -82,13 +82,12 @@ class Planner {
                    std::vector<int>* cells, uint32_t* cost);
 
   const PlannerOptions options_;
-  // A* scratch per cell, valid where stamp == generation_ (open) or generation_ + 1 (closed); one
-  // struct per cell, so a visit touches one cache line instead of four.
+  // A* scratch per cell, 8 bytes so that a visit touches little memory: g, and a tag holding the
+  // stamp (<< 3; == generation_: open, generation_ + 1: closed, else not visited in this search)
+  // and the direction index (0..7, low 3 bits) of the step from the parent.
   struct Node {
     uint32_t g;
-    uint32_t stamp;
-    int32_t parent;
-    uint32_t f;  // g + octile distance to the goal, the key of its live queue entry
+    uint32_t tag;
   };
   std::vector<Node> nodes_;
   uint32_t generation_ = 0;
