@@ -29,13 +29,13 @@ matcher_normal_max_chord_m: 0.4  # [m] a scan point's normal comes from its two 
 # Pose graph (sparse pose adjustment with Ceres)
 graph_max_iterations: 30  # [1] Levenberg-Marquardt iterations per optimisation
 graph_loop_closure_loss_scale: 1.0  # [sigma] scale of the Cauchy loss on loop-closure edges
-graph_function_tolerance: 0.000001  # [1] relative cost change at which an optimisation stops
+graph_function_tolerance: 0.0001  # [1] relative cost change at which an optimisation stops (1e-4: 2-3 iterations after a small closure on a 3,000-keyframe graph)
 
 # Front end
 local_map_keyframes: 8  # [keyframes] a new keyframe is matched against this many neighbouring keyframes (by seq) of its robot
 local_search_window_m: 0.3  # [m] translation search window around the odometry / sender estimate
 local_search_window_rad: 0.2  # [rad] rotation search window
-match_max_range_m: 12.0  # [m] returns farther than this are not used for matching
+match_max_range_m: 20.0  # [m] returns farther than this are not used for matching (long ranges keep the heading in open terrain)
 match_point_spacing_m: 0.1  # [m] scan points used for matching are thinned to this spacing
 min_match_score: 0.35  # [1] a front-end match scoring below this keeps the odometry estimate
 front_end_max_correction_m: 0.15  # [m] a front-end match moving the keyframe further than this from its odometry prediction (previous keyframe + odometry) is refused as a wrong match (thin walls seen from both sides)
@@ -65,7 +65,7 @@ loop_agreement_m: 0.2  # [m] larger closures need a second closure implying the 
 loop_agreement_rad: 0.05  # [rad] ... and this
 loop_pending_keyframes: 10  # [keyframes] an unconfirmed closure waits this long for confirmation
 optimize_min_keyframes: 5  # [keyframes] optimise after a closure once this many keyframes were added since the last optimisation
-regrid_tolerance_m: 0.02  # [m] keyframes an optimisation moved by less than this (translation + turn x longest beam) keep their cells; the others are redrawn, batched, when the map is next asked for
+regrid_tolerance_m: 0.05  # [m] keyframes an optimisation moved by less than this (translation + turn x longest beam) keep their cells; the others are redrawn, batched, when the map is next asked for
 max_invalid_beam_fraction: 0.5  # [1] scans with more NaN / negative beams than this fraction are dropped
 
 # Node timing and input checks (sim time)

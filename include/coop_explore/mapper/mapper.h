@@ -33,7 +33,7 @@ struct MapperOptions {
   double local_search_window_m = 0.3;
   double local_search_window_rad = 0.2;
   // Points used for matching: returns closer than this, thinned to this spacing.
-  double match_max_range_m = 12.0;
+  double match_max_range_m = 20.0;
   double match_point_spacing_m = 0.1;
   // A front-end match below this score keeps the odometry estimate.
   double min_match_score = 0.35;
@@ -80,7 +80,7 @@ struct MapperOptions {
   int optimize_min_keyframes = 5;
   // Keyframes an optimisation moved by less than this (translation + turn x longest drawn beam)
   // keep their cells; the others are redrawn, batched, at the next Map() / FlushGrid().
-  double regrid_tolerance_m = 0.02;
+  double regrid_tolerance_m = 0.05;  // one cell
   // A scan with more invalid (NaN, negative) beams than this fraction is dropped.
   double max_invalid_beam_fraction = 0.5;
 

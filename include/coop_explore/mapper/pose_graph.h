@@ -16,7 +16,7 @@ struct PoseGraphOptions {
   // Scale (in standard deviations) of the Cauchy loss on loop-closure edges: a wrong closure
   // stops pulling once its error exceeds a few of these.
   double loop_closure_loss_scale = 1.0;
-  double function_tolerance = 1e-6;
+  double function_tolerance = 1e-4;
 
   std::vector<std::string> Validate() const;
 };
