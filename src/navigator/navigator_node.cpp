@@ -57,6 +57,7 @@ struct Config {
   NavigatorOptions node;
   ExplorationLoopOptions loop;
   StrategyOptions strategy;
+  std::vector<Eigen::Vector2d> teammate_starts;  // map frame, from `starts` (all but this robot)
 };
 
 // All parameters, validated; nullopt (after logging every problem) if the node must not start.
@@ -67,6 +68,16 @@ std::optional<Config> LoadConfig(const ros::NodeHandle& pnh) {
   if (!pnh.getParam("robot_id", c.robot_id) || c.robot_id < 0)
     errors.push_back("robot_id (int >= 0) is required");
   pnh.param<std::string>("strategy", c.node.strategy, c.node.strategy);
+  std::string starts;
+  if (pnh.getParam("starts", starts) && !starts.empty()) {
+    std::string error;
+    const std::optional<std::vector<Pose2D>> poses = ParseStartPoses(starts, &error);
+    if (!poses)
+      errors.push_back("starts: " + error);
+    else
+      for (size_t i = 0; i < poses->size(); ++i)
+        if (static_cast<int>(i) != c.robot_id) c.teammate_starts.push_back((*poses)[i].translation());
+  }
   VisitParameters(c.node, RosParamReader{pnh, &names, &errors});
   VisitParameters(c.loop, RosParamReader{pnh, &names, &errors});
   VisitParameters(c.strategy, RosParamReader{pnh, &names, &errors});
@@ -147,8 +158,15 @@ class NavigatorNode {
       ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: dropped a map: %s", reason.c_str());
       return;
     }
+    // Teammates' bodies seen by the lasers (at their starts, where they are now) are no walls.
+    OccupancyGrid cleaned = *grid;
+    if (options_.teammate_body_radius_m > 0.0) {
+      std::vector<Eigen::Vector2d> bodies = config_.teammate_starts;
+      for (const Eigen::Vector2d& p : OtherRobots(ros::Time::now().toSec())) bodies.push_back(p);
+      ClearRobotBodies(bodies, options_.teammate_body_radius_m, options_.costmap.occupied_threshold, &cleaned);
+    }
     CostmapBuilder::UpdateStats stats;
-    costmap_builder_.update(*grid, &stats);
+    costmap_builder_.update(cleaned, &stats);
     costmap_changed_ = costmap_changed_ || stats.changed_cells > 0;
     ROS_DEBUG("navigator: costmap %dx%d, %d cells changed, %d tiles, full %d", grid->geometry.width,
               grid->geometry.height, stats.changed_cells, stats.recomputed_tiles, stats.full_rebuild);

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "coop_explore/common/costmap.h"
 #include "coop_explore/common/grid.h"
 
@@ -64,6 +66,14 @@ class CostmapBuilder {
 
 // One-shot build of a costmap (no previous state).
 Costmap BuildCostmap(const OccupancyGrid& grid, const CostmapOptions& options);
+
+// Occupied cells whose centre is within `radius_m` of one of `positions` become free: a robot
+// stands or stood there (a teammate's start pose, its latest reported position), so what the map
+// shows there is that robot's body as a laser saw it, not a wall. Without this, a robot that has
+// not moved since the start keeps its teammates' start-time bodies in its map and is boxed in.
+// Returns the number of cells cleared.
+int ClearRobotBodies(const std::vector<Eigen::Vector2d>& positions, double radius_m, int occupied_threshold,
+                     OccupancyGrid* grid);
 
 }  // namespace coop_explore
 

@@ -20,6 +20,10 @@ struct NavigatorOptions {
   double exploration_period_s = 0.5;
   // Team states older than this are not used to carve other robots out of the costmap.
   double team_state_timeout_s = 5.0;
+  // Occupied map cells this close to a teammate's start pose or its latest fresh position are
+  // its body, not an obstacle: they are cleared before the costmap is built (0: off). Default:
+  // the Pioneer 3-AT's circumscribed radius 0.40 m plus a cell.
+  double teammate_body_radius_m = 0.45;
   // A robot pose (tf) older than this stops the robot.
   double pose_timeout_s = 1.0;
   // Frames: map; empty base_frame = "robot_<robot_id>/base_link".
@@ -44,6 +48,7 @@ void VisitParameters(NavigatorOptions& o, Visitor&& visit) {
   visit("state_rate_hz", o.state_rate_hz);
   visit("exploration_period_s", o.exploration_period_s);
   visit("team_state_timeout_s", o.team_state_timeout_s);
+  visit("teammate_body_radius_m", o.teammate_body_radius_m);
   visit("pose_timeout_s", o.pose_timeout_s);
   visit("map_frame", o.map_frame);
   visit("base_frame", o.base_frame);

@@ -145,5 +145,30 @@ TEST(CostmapOptions, ValidateListsEveryProblem) {
   EXPECT_EQ(bad.Validate().size(), 5u);
 }
 
+// A teammate's body in the map (a ring of occupied cells around its start) is cleared; a wall
+// farther than the radius stays.
+TEST(ClearRobotBodies, ClearsOnlyCellsWithinTheRadiusOfTheRobots) {
+  OccupancyGrid grid = testing::MakeGrid(80, 80, 0.05);
+  const Eigen::Vector2d teammate(2.0, 2.0);
+  int ring = 0;
+  for (int i = 0; i < grid.geometry.size(); ++i) {
+    const double d = (grid.geometry.indexToWorld(i) - teammate).norm();
+    if (d >= 0.25 && d <= 0.40) {
+      grid.cells[static_cast<size_t>(i)] = kOccupied;
+      ++ring;
+    }
+  }
+  testing::FillBox(&grid, 2.6, 0.0, 2.7, 4.0, kOccupied);  // a wall 0.6 m away
+  const OccupancyGrid before = grid;
+  EXPECT_EQ(ClearRobotBodies({teammate, {std::nan(""), 0.0}}, 0.45, 50, &grid), ring);
+  for (int i = 0; i < grid.geometry.size(); ++i) {
+    const double d = (grid.geometry.indexToWorld(i) - teammate).norm();
+    if (d <= 0.45)
+      EXPECT_NE(grid.cells[static_cast<size_t>(i)], kOccupied);
+    else
+      EXPECT_EQ(grid.cells[static_cast<size_t>(i)], before.cells[static_cast<size_t>(i)]);
+  }
+}
+
 }  // namespace
 }  // namespace coop_explore
