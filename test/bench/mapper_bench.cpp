@@ -4,12 +4,15 @@
 // odometry noise, the simulator's laser (scans also see the other robots, except one that would
 // overlap the scanner: the bench's robots do not avoid each other) and every keyframe shared with
 // every other robot's mapper at once. Prints one JSON object:
-//  - per world and robot: distance driven, closest approach to a wall, trajectory RMSE of robot 0's mapper (and of odometry alone) against the
-//    truth; map accuracy of robot 0's map (known cells that the ground truth agrees with, within
-//    one cell); keyframe time (the whole AddOwnScan/AddTeamKeyframe of a keyframe: front end,
-//    loop closures, optimisations); optimisation times;
-//  - a 3,000-keyframe graph (5 robots in hospital, one keyframe per metre or 0.52 rad): the time
-//    of its optimisations after loop closures, of a full grid rebuild, and memory per 1,000.
+//  - per world and robot: distance driven, closest approach to a wall, trajectory RMSE of robot
+//    0's mapper (and of odometry alone) against the truth; map accuracy of robot 0's map (known
+//    cells that the ground truth agrees with, within one cell); keyframe time (the whole
+//    AddOwnScan/AddTeamKeyframe of a keyframe: front end, loop closures, optimisations);
+//    optimisation times; Map() times (every mapper asked every 2 s of sim time, as the node does:
+//    this is where the batched redraw of moved keyframes happens) and the redraw count;
+//  - a 3,000-keyframe graph (5 robots in hospital, one keyframe per metre or 0.52 rad, fed to one
+//    mapper): the time of its optimisations after loop closures once above 80 % of the size, of a
+//    final (warm) optimisation, of a full grid rebuild, Map() times, and memory per 1,000.
 // Times are wall-clock on this machine (see "machine"), single-threaded.
 #include <algorithm>
 #include <chrono>
