@@ -79,22 +79,10 @@ class MapperNode {
   }
 
   void OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
-    last_scan_until_ = SimProgressReporter::NextScan(*msg);
-    AcceptScan(msg);
-    ReportScanProgress();
-  }
-
-  // Lockstep (simulation): every scan received so far is dealt with, except those waiting for tf.
-  // The oldest waiting one is owed; its tf comes with the clock's next steps, so the clock may go
-  // on to its successor (holding it at the waiting scan's stamp stalled on a missing tf sample).
-  void ReportScanProgress() {
-    if (!pending_scans_.empty())
-      progress_.Done("scan", SimProgressReporter::NextScan(*pending_scans_.front()));
-    else if (!last_scan_until_.isZero())
-      progress_.Done("scan", last_scan_until_);
-  }
-
-  void AcceptScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    // Lockstep (simulation): done with this scan when OnScan returns, also if it still waits for
+    // its tf (the tf comes with the clock's next steps; holding the clock for it stalled the run
+    // whenever a scan never got one). Older scans waiting for tf are handled first, in here.
+    const auto progress = progress_.DoneWhenReturning("scan", SimProgressReporter::NextScan(*msg));
     CheckClock();
     const ros::Time now = ros::Time::now();
     if (msg->header.stamp + ros::Duration(node_options_.max_scan_age_s) < now) {
@@ -205,7 +193,6 @@ class MapperNode {
     if (CheckClock()) return;
     PublishTf();
     ProcessPendingScans();
-    ReportScanProgress();
   }
 
   void OnMapTimer(const ros::TimerEvent& event) {
@@ -261,7 +248,6 @@ class MapperNode {
   uint64_t last_map_revision_ = ~0ull;
   uint64_t last_graph_revision_ = ~0ull;
   SimProgressReporter progress_;
-  ros::Time last_scan_until_;
 };
 
 // Reads robot_id, starts and the numeric options from the private namespace; lists every problem.
