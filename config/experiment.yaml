@@ -10,11 +10,13 @@ single_robot_strategies: [nearest_frontier]
 # Repetitions per configuration (the paper: 20). Repetition i uses seed `seed + i`.
 runs: 20
 seed: 0
-# Simulator speed (sim time / wall time; 0 = as fast as the simulator can step). The nodes must
-# keep up, or the results change with the speed: `scripts/bench team` measures it (docs/experiments.md).
-# On the 2-core development machine (under load) no speed above 1 matched speed 1 (3 was close
-# on one seed of two; 5 and 0 were far off), so the default is 1 until the nodes are faster.
-speed: 1
+# Simulator speed (sim time / wall time). 0 = lockstep: the simulator's clock waits for every
+# operator, mapper and navigator (it never runs more than lockstep_lag_s, config/simulator.yaml,
+# past the slowest), so the results do not depend on how fast the machine is; the run goes as
+# fast as the nodes keep up. A speed > 0 paces the clock without waiting for the nodes (as real
+# robots live): above what the machine sustains, mappers drop stale scans and operators brake.
+# `scripts/bench team` compares speed 0 with speed 1 on the same seeds (docs/experiments.md).
+speed: 0
 # Sim-time limit of a run [s]: it is stopped and recorded as a timeout.
 time_limit_s: 3600
 # Wall-clock limit of a run [s]; 0 = 2 x time_limit_s / max(speed, 1) + 300.

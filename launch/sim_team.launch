@@ -8,7 +8,7 @@
   <arg name="robots" default="5"/>                  <!-- 1 .. 10 (or more) -->
   <arg name="strategy" default="nearest_frontier"/>
   <arg name="seed" default="0"/>                    <!-- drives every random stream of the run -->
-  <arg name="speed" default="1"/>                   <!-- sim time / wall time; 0 = as fast as the nodes keep up (lockstep) -->
+  <arg name="speed" default="0"/>                   <!-- sim time / wall time; 0 = as fast as the nodes keep up (lockstep) -->
   <!-- The simulator's clock waits for every operator, mapper and navigator (results do not depend
        on the machine's speed; docs/experiments.md, Speed). Off by default at speed > 0, where the
        nodes must keep up on their own, as on real robots. -->
