@@ -57,7 +57,7 @@ struct Config {
   NavigatorOptions node;
   ExplorationLoopOptions loop;
   StrategyOptions strategy;
-  std::vector<Eigen::Vector2d> teammate_starts;  // map frame, from `starts` (all but this robot)
+  std::vector<Eigen::Vector2d> robot_starts;  // map frame, from `starts`
 };
 
 // All parameters, validated; nullopt (after logging every problem) if the node must not start.
@@ -75,8 +75,7 @@ std::optional<Config> LoadConfig(const ros::NodeHandle& pnh) {
     if (!poses)
       errors.push_back("starts: " + error);
     else
-      for (size_t i = 0; i < poses->size(); ++i)
-        if (static_cast<int>(i) != c.robot_id) c.teammate_starts.push_back((*poses)[i].translation());
+      for (const Pose2D& pose : *poses) c.robot_starts.push_back(pose.translation());
   }
   VisitParameters(c.node, RosParamReader{pnh, &names, &errors});
   VisitParameters(c.loop, RosParamReader{pnh, &names, &errors});
@@ -158,11 +157,14 @@ class NavigatorNode {
       ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: dropped a map: %s", reason.c_str());
       return;
     }
-    // Teammates' bodies seen by the lasers (at their starts, where they are now) are no walls.
+    // Robots' bodies seen by the teammates' lasers (at the starts, where they are now; this
+    // robot's own too) are no walls.
     OccupancyGrid cleaned = *grid;
     if (options_.teammate_body_radius_m > 0.0) {
-      std::vector<Eigen::Vector2d> bodies = config_.teammate_starts;
+      std::vector<Eigen::Vector2d> bodies = config_.robot_starts;
       for (const Eigen::Vector2d& p : OtherRobots(ros::Time::now().toSec())) bodies.push_back(p);
+      ros::Time stamp;
+      if (const std::optional<Pose2D> pose = LookupPose(&stamp)) bodies.push_back(pose->translation());
       ClearRobotBodies(bodies, options_.teammate_body_radius_m, options_.costmap.occupied_threshold, &cleaned);
     }
     CostmapBuilder::UpdateStats stats;

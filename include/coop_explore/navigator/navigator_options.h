@@ -20,8 +20,9 @@ struct NavigatorOptions {
   double exploration_period_s = 0.5;
   // Team states older than this are not used to carve other robots out of the costmap.
   double team_state_timeout_s = 5.0;
-  // Occupied map cells this close to a teammate's start pose or its latest fresh position are
-  // its body, not an obstacle: they are cleared before the costmap is built (0: off). Default:
+  // Occupied map cells this close to a start pose (the own one too), a teammate's latest fresh
+  // position or the own position are a robot's body as a teammate's laser saw it, not an
+  // obstacle: they are cleared before the costmap is built (0: off). Default:
   // the Pioneer 3-AT's circumscribed radius 0.40 m plus a cell.
   double teammate_body_radius_m = 0.45;
   // A robot pose (tf) older than this stops the robot.
