@@ -49,14 +49,23 @@ function(_coop_register_exploration_tests)
     endif()
   endforeach()
   find_package(rostest REQUIRED)
-  foreach(strategy nearest_frontier multiwave multiwave_wait minpos local_utility global_utility)
+  foreach(strategy ${COOP_EXPLORATION_TEST_STRATEGIES})
     add_rostest(test/integration/exploration.test ARGS strategy:=${strategy}
       DEPENDENCIES ${targets})
   endforeach()
 endfunction()
-# Off by default: the runs still vary (robot-robot contacts from the operator, see issue 5's note)
-# and take ~15 min together. scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON registers them.
-option(COOP_FULL_SYSTEM_TESTS "Register the 6 full-system exploration rostests" OFF)
-if(CATKIN_ENABLE_TESTING AND COOP_FULL_SYSTEM_TESTS)
+# In lockstep (speed 0) a run takes 30-60 s wall. By default two strategies run (they passed every
+# run since the teammate-body fix); the others still vary: multiwave_wait can end with one robot
+# waiting in the lock while another keeps trying an unobservable frontier pocket, and
+# global_utility / local_utility runs had robot-robot contacts (issue 5's note).
+# scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON registers all six.
+option(COOP_FULL_SYSTEM_TESTS "Register the full-system exploration rostest for all 6 strategies" OFF)
+if(COOP_FULL_SYSTEM_TESTS)
+  set(COOP_EXPLORATION_TEST_STRATEGIES
+      nearest_frontier multiwave multiwave_wait minpos local_utility global_utility)
+else()
+  set(COOP_EXPLORATION_TEST_STRATEGIES nearest_frontier minpos)
+endif()
+if(CATKIN_ENABLE_TESTING)
   cmake_language(DEFER CALL _coop_register_exploration_tests)
 endif()
