@@ -5,6 +5,8 @@ simulator's ground-truth map (/sim/map, frame `world`) as every robot's `robot_<
 a mapper would: `map -> robot_<i>/odom` = ground truth x (odom -> base_link)^-1 at the ground-truth
 stamp (with odometry noise on, a static start-pose transform would let the robot drift off its
 plan). Before the first ground truth, the start pose (odometry starts at identity there).
+In lockstep (/sim/lockstep) it reports its progress on /sim/progress like the robot nodes, so the
+clock waits for the localization (include/coop_explore/common/ros/sim_progress.h).
 Params: ~robots (int), ~starts ("x y yaw; ..." as the simulator's; empty: /sim/starts)."""
 
 import math
@@ -13,6 +15,9 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid, Odometry
+from coop_explore.msg import SimProgress
+
+ODOM_PERIOD_S = 0.05  # the simulator's ground truth rate (config/simulator.yaml odom_rate_hz)
 
 
 def parse_starts(text):
@@ -81,8 +86,20 @@ def main():
         t.transform.rotation.w = math.cos(yaw / 2)
         broadcaster.sendTransform(t)
 
+    lockstep = rospy.get_param("/use_sim_time", False) and rospy.get_param("/sim/lockstep", False)
+    progress_pub = rospy.Publisher("/sim/progress", SimProgress, queue_size=10, latch=True)
+    localized = [None] * robots
+
+    def localize_and_report(msg, i):
+        localize(msg, i)
+        localized[i] = msg.header.stamp
+        if lockstep and all(s is not None for s in localized):
+            progress_pub.publish(SimProgress(node=rospy.get_name(),
+                                             until=min(localized) + rospy.Duration(ODOM_PERIOD_S)))
+
     for i in range(robots):
-        rospy.Subscriber("/robot_%d/base_pose_ground_truth" % i, Odometry, localize, i, queue_size=5)
+        rospy.Subscriber("/robot_%d/base_pose_ground_truth" % i, Odometry, localize_and_report, i,
+                         queue_size=5)
     pubs = [rospy.Publisher("/robot_%d/map" % i, OccupancyGrid, queue_size=1, latch=True)
             for i in range(robots)]
 
