@@ -85,6 +85,10 @@ void Navigation::cancel() {
 
 namespace {
 
+// A teammate behind the robot closer than this (centre to centre: two robot lengths) stops the
+// recovery's back-off.
+constexpr double kBackOffClearanceM = 1.3;
+
 double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < line.size(); ++i) {
@@ -285,7 +289,14 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   if (recovery_start_s_) {
     step.status = NavigationStatus::kRecovering;
     const double elapsed = now_s - *recovery_start_s_;
-    if (elapsed < 0.5 * options_.recovery_duration_s) {
+    // The laser does not see behind the robot: never back off into a teammate there.
+    const Eigen::Vector2d heading(std::cos(pose.theta), std::sin(pose.theta));
+    bool teammate_behind = false;
+    for (const Eigen::Vector2d& robot : other_robots) {
+      const Eigen::Vector2d to = robot - pose.translation();
+      teammate_behind |= to.dot(heading) < 0.0 && to.norm() < kBackOffClearanceM;
+    }
+    if (elapsed < 0.5 * options_.recovery_duration_s && !teammate_behind) {
       step.command.velocity = -options_.recovery_backoff_fraction;
       step.reason = "recovery: backing off";
     } else {

@@ -177,6 +177,29 @@ TEST_F(NavigationTest, DoesNotYieldToATeammateBehind) {
   EXPECT_FALSE(nav.yielding());
 }
 
+// The recovery backs off blind (the laser looks ahead): not with a teammate right behind.
+TEST_F(NavigationTest, RecoveryDoesNotBackIntoATeammateBehind) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  Navigation nav(options_);
+  const Pose2D pose{2.0, 4.5, 0.0};
+  NavigationGoal goal;
+  goal.position = {8.0, 4.5};
+  ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+  bool recovered = false, backed_off_alone = false;
+  for (; now_ < 2.0 * (options_.progress_timeout_s + options_.recovery_duration_s); now_ += kDt) {
+    const bool alone = now_ > options_.progress_timeout_s + options_.recovery_duration_s;
+    const std::vector<Eigen::Vector2d> team =
+        alone ? std::vector<Eigen::Vector2d>{} : std::vector<Eigen::Vector2d>{{1.2, 4.5}};
+    const NavigationStep step = nav.update(now_, pose, costmap, false, team);
+    if (step.status != NavigationStatus::kRecovering) continue;
+    recovered = true;
+    if (!alone) EXPECT_GE(step.command.velocity, 0.0) << "at " << now_ << ": " << step.reason;
+    backed_off_alone |= alone && step.command.velocity < 0.0;
+  }
+  EXPECT_TRUE(recovered);
+  EXPECT_TRUE(backed_off_alone);  // without the teammate it does back off
+}
+
 TEST(NavigationOptions, ValidateIncludesNestedOptions) {
   EXPECT_TRUE(NavigationOptions{}.Validate().empty());
   NavigationOptions bad;
