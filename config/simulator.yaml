@@ -26,7 +26,7 @@ contact_release_m: 0.02
 # than lockstep_lag_s [s, sim] past the slowest node's progress on /sim/progress (the operators,
 # mappers and navigators report it). At least the odometry period (a scan waits that long for its
 # tf), below the robots' watchdog_timeout_s.
-lockstep_lag_s: 0.1
+lockstep_lag_s: 0.05
 # ... and a node that makes no progress for this long [s, wall clock] while the clock waits for it
 # is no longer waited for (a crashed node never hangs the run), until it reports again.
 lockstep_timeout_s: 3.0

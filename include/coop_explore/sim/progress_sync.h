@@ -14,7 +14,7 @@ namespace sim {
 struct ProgressSyncOptions {
   // The clock may run this far past the slowest participant's `until` [s, sim time]. Must cover
   // what a node waits for after its input arrives (tf after a scan: one odometry period).
-  double lag_s = 0.1;
+  double lag_s = 0.05;
   // A participant that holds the clock this long without progress is dropped [s, wall clock].
   double timeout_s = 3.0;
   std::vector<std::string> Validate() const;
