@@ -86,8 +86,17 @@ void Navigation::cancel() {
 namespace {
 
 // A teammate behind the robot closer than this (centre to centre: two robot lengths) stops the
-// recovery's back-off.
+// recovery's back-off and the operator's escape (stop mode).
 constexpr double kBackOffClearanceM = 1.3;
+
+bool TeammateBehind(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) {
+  const Eigen::Vector2d heading(std::cos(pose.theta), std::sin(pose.theta));
+  for (const Eigen::Vector2d& robot : robots) {
+    const Eigen::Vector2d to = robot - pose.translation();
+    if (to.dot(heading) < 0.0 && to.norm() < kBackOffClearanceM) return true;
+  }
+  return false;
+}
 
 double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
@@ -290,13 +299,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     step.status = NavigationStatus::kRecovering;
     const double elapsed = now_s - *recovery_start_s_;
     // The laser does not see behind the robot: never back off into a teammate there.
-    const Eigen::Vector2d heading(std::cos(pose.theta), std::sin(pose.theta));
-    bool teammate_behind = false;
-    for (const Eigen::Vector2d& robot : other_robots) {
-      const Eigen::Vector2d to = robot - pose.translation();
-      teammate_behind |= to.dot(heading) < 0.0 && to.norm() < kBackOffClearanceM;
-    }
-    if (elapsed < 0.5 * options_.recovery_duration_s && !teammate_behind) {
+    if (elapsed < 0.5 * options_.recovery_duration_s && !TeammateBehind(pose, other_robots)) {
       step.command.velocity = -options_.recovery_backoff_fraction;
       step.reason = "recovery: backing off";
     } else {
@@ -339,6 +342,9 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   }
   step.status = NavigationStatus::kActive;
   step.command = out.command;
+  // With a teammate right behind, the operator must not run its escape manoeuvre (it backs off
+  // blind): stop mode has none.
+  if (TeammateBehind(pose, other_robots)) step.command.stop_at_obstacles = true;
   return step;
 }
 

@@ -3,6 +3,7 @@ counters per robot, move_base goals. Imported by navigator_*_test.py (same folde
 
 import math
 import threading
+import time
 
 import actionlib
 import cv2
@@ -100,10 +101,14 @@ class RobotWatch:
             self.pose = p
 
     def wait_ready(self, timeout_s=60.0):
-        end = rospy.get_time() + timeout_s
-        while self.pose is None and rospy.get_time() < end and not rospy.is_shutdown():
-            rospy.sleep(0.1)
-        return self.pose is not None and self.client.wait_for_server(rospy.Duration(timeout_s))
+        """Waits in wall time: in lockstep the simulated clock may race ahead before the robot
+        nodes have joined."""
+        end = time.time() + timeout_s
+        while not rospy.is_shutdown() and time.time() < end:
+            if self.pose is not None and self.client.wait_for_server(rospy.Duration(0.2)):
+                return True
+            time.sleep(0.1)
+        return False
 
     def reset_travel(self):
         with self.lock:

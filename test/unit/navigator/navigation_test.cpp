@@ -198,6 +198,10 @@ TEST_F(NavigationTest, RecoveryDoesNotBackIntoATeammateBehind) {
   }
   EXPECT_TRUE(recovered);
   EXPECT_TRUE(backed_off_alone);  // without the teammate it does back off
+  // Driving with the teammate behind: stop mode (the operator's escape backs off blind too).
+  ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+  EXPECT_TRUE(nav.update(now_, pose, costmap, false, {{1.2, 4.5}}).command.stop_at_obstacles);
+  EXPECT_FALSE(nav.update(now_ += kDt, pose, costmap, false, {{3.0, 4.5}}).command.stop_at_obstacles);
 }
 
 TEST(NavigationOptions, ValidateIncludesNestedOptions) {
