@@ -102,9 +102,7 @@ double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen:
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < line.size(); ++i) {
     const Eigen::Vector2d a = line[i], b = i + 1 < line.size() ? line[i + 1] : line[i];
-    const Eigen::Vector2d ab = b - a;
-    const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    best = std::min(best, (a + t * ab - p).norm());
+    best = std::min(best, (a + SegmentFraction(a, b, p) * (b - a) - p).norm());
   }
   return best;
 }

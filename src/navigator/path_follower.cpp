@@ -55,7 +55,7 @@ FollowerOutput PathFollower::update(const Pose2D& pose, bool narrow) {
   for (size_t i = segment_; i + 1 < path_.size() && arc_[i] <= s_ + options_.projection_window_m; ++i) {
     const Eigen::Vector2d a = path_[i], ab = path_[i + 1] - a;
     const double len2 = ab.squaredNorm();
-    const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double t = SegmentFraction(a, path_[i + 1], p);
     const double d2 = (p - (a + t * ab)).squaredNorm();
     if (d2 < best_d2) {
       best_d2 = d2;

@@ -1,6 +1,7 @@
 #ifndef COOP_EXPLORE_NAVIGATOR_PATH_FOLLOWER_H_
 #define COOP_EXPLORE_NAVIGATOR_PATH_FOLLOWER_H_
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,14 @@ struct FollowerOptions {
 
   std::vector<std::string> Validate() const;
 };
+
+// Where `p` projects on the segment a-b, as the fraction of the way from a to b in [0, 1] (0 for a
+// degenerate segment).
+inline double SegmentFraction(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  return len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+}
 
 // The velocity request to the operator: fractions of the limits in [-1, 1] and the mode.
 struct MotionCommand {

@@ -193,7 +193,9 @@ TEST_F(NavigationTest, RecoveryDoesNotBackIntoATeammateBehind) {
     const NavigationStep step = nav.update(now_, pose, costmap, false, team);
     if (step.status != NavigationStatus::kRecovering) continue;
     recovered = true;
-    if (!alone) EXPECT_GE(step.command.velocity, 0.0) << "at " << now_ << ": " << step.reason;
+    if (!alone) {
+      EXPECT_GE(step.command.velocity, 0.0) << "at " << now_ << ": " << step.reason;
+    }
     backed_off_alone |= alone && step.command.velocity < 0.0;
   }
   EXPECT_TRUE(recovered);
