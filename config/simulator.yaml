@@ -29,4 +29,9 @@ contact_release_m: 0.02
 lockstep_lag_s: 0.05
 # ... and a node that makes no progress for this long [s, wall clock] while the clock waits for it
 # is no longer waited for (a crashed node never hangs the run), until it reports again.
-lockstep_timeout_s: 3.0
+lockstep_timeout_s: 10.0
+# ... and the clock holds at its start until this many nodes joined (their first report; launch
+# argument `lockstep_participants`, 0 = does not wait: the clock runs free until the first joins),
+# for at most lockstep_join_timeout_s [s, wall clock].
+lockstep_participants: 0
+lockstep_join_timeout_s: 120.0

@@ -6,6 +6,8 @@
      speed:  real-time factor (1 = real time); with lockstep a cap (0 = as fast as the nodes keep up)
      lockstep: the clock waits for the robot nodes' progress on /sim/progress (default: speed 0);
              sets /sim/lockstep, which makes the operators, mappers and navigators report it
+     lockstep_participants: with lockstep, the clock holds at 0 until this many nodes joined
+             (0 = does not wait)
      seed:   the run's seed (-1 = the world's) -->
 <launch>
   <arg name="world" default="hospital"/>
@@ -13,6 +15,7 @@
   <arg name="starts" default=""/>
   <arg name="speed" default="1"/>
   <arg name="lockstep" default="$(eval float(arg('speed')) == 0)"/>
+  <arg name="lockstep_participants" default="0"/>
   <arg name="seed" default="-1"/>
   <arg name="start_paused" default="false"/>
   <arg name="output" default="screen"/>
@@ -27,6 +30,7 @@
     <param name="starts" value="$(arg starts)"/>
     <param name="speed" value="$(arg speed)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="lockstep_participants" value="$(arg lockstep_participants)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="start_paused" value="$(arg start_paused)"/>
   </node>

@@ -45,8 +45,10 @@ class MapperNode {
     keyframes_pub_ = nh_.advertise<coop_explore::LocalizedScan>(kKeyframesOutTopic, 100, /*latch=*/true);
     graph_pub_ = nh_.advertise<visualization_msgs::MarkerArray>(kGraphTopic, 1, true);
     status_pub_ = nh_.advertise<coop_explore::MapperStatus>(kStatusTopic, 10, true);
-    scan_sub_ = nh_.subscribe(kScanTopic, 20, &MapperNode::OnScan, this);
-    keyframes_sub_ = nh_.subscribe(kKeyframesInTopic, 500, &MapperNode::OnKeyframe, this);
+    // No Nagle delay (up to 40 ms wall per message, sim time in lockstep).
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    scan_sub_ = nh_.subscribe(kScanTopic, 20, &MapperNode::OnScan, this, hints);
+    keyframes_sub_ = nh_.subscribe(kKeyframesInTopic, 500, &MapperNode::OnKeyframe, this, hints);
     get_map_srv_ = nh_.advertiseService(kGetMapService, &MapperNode::OnGetMap, this);
     tf_timer_ = nh_.createTimer(ros::Duration(node_options_.tf_publish_period_s), &MapperNode::OnTfTimer, this);
     map_timer_ = nh_.createTimer(map_check_period_, &MapperNode::OnMapTimer, this);

@@ -118,8 +118,10 @@ class NavigatorNode {
     state_pub_ = nh_.advertise<coop_explore::RobotState>(topics::kState, 5);
     frontier_pub_ = nh_.advertise<visualization_msgs::MarkerArray>(topics::kFrontiers, 1, true);
     marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>(topics::kMarkers, 1, true);
-    map_sub_ = nh_.subscribe(topics::kMap, 2, &NavigatorNode::OnMap, this);
-    team_sub_ = nh_.subscribe(topics::kTeamStates, 50, &NavigatorNode::OnTeamState, this);
+    // No Nagle delay (up to 40 ms wall per small message, sim time in lockstep).
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    map_sub_ = nh_.subscribe(topics::kMap, 2, &NavigatorNode::OnMap, this, hints);
+    team_sub_ = nh_.subscribe(topics::kTeamStates, 50, &NavigatorNode::OnTeamState, this, hints);
     simple_goal_sub_ = nh_.subscribe(topics::kSimpleGoal, 1, &NavigatorNode::OnSimpleGoal, this);
     stop_srv_ = pnh_.advertiseService(topics::kStop, &NavigatorNode::OnStop, this);
     pause_srv_ = pnh_.advertiseService(topics::kPause, &NavigatorNode::OnPause, this);

@@ -41,13 +41,15 @@ class OperatorNode {
         frames_(frames),
         core_(std::move(core)),
         listener_(buffer_),
-        scan_sub_(nh_, topics::kScan, 5),
+        scan_sub_(nh_, topics::kScan, 5, ros::TransportHints().tcpNoDelay()),
         scan_filter_(scan_sub_, buffer_, frames.odom, 5, nh_) {
     cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>(topics::kCmdVel, 1);
     stuck_pub_ = nh_.advertise<std_msgs::Bool>(topics::kStuck, 1, /*latch=*/true);
     if (params_.node.publish_markers)
       marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>(topics::kMarkers, 1);
-    cmd_sub_ = nh_.subscribe(topics::kCommand, 5, &OperatorNode::OnCommand, this);
+    // No Nagle delay (up to 40 ms wall per small message, sim time in lockstep).
+    cmd_sub_ = nh_.subscribe(topics::kCommand, 5, &OperatorNode::OnCommand, this,
+                             ros::TransportHints().tcpNoDelay());
     scan_filter_.registerCallback(&OperatorNode::OnScan, this);
     // Lockstep (simulation): a scan the tf filter drops is dealt with, too.
     scan_filter_.registerFailureCallback(

@@ -48,6 +48,10 @@ struct NodeOptions {
   // Lockstep: the clock waits for the nodes' progress on /sim/progress (ProgressSync).
   bool lockstep = false;
   ProgressSyncOptions sync;
+  // Lockstep: the clock holds at its start until this many nodes joined (0 = does not wait), for
+  // at most lockstep_join_timeout_s of wall time; otherwise it runs free until the first joins.
+  int lockstep_participants = 0;
+  double lockstep_join_timeout_s = 120.0;
   // /clock is published every this much sim time (whole steps), and whenever the loop waits.
   double clock_period_s = 0.01;
   SimulatorOptions sim;
@@ -61,6 +65,9 @@ struct NodeOptions {
       problems.push_back("~robot_model '" + robot_model + "' is unknown (pioneer3at, pioneer3dx)");
     if (!(odometry_noise_scale >= 0.0)) problems.push_back("~odometry_noise_scale must be >= 0");
     for (const std::string& p : sync.Validate()) problems.push_back(p);
+    if (lockstep_participants < 0) problems.push_back("~lockstep_participants must be >= 0");
+    if (!(std::isfinite(lockstep_join_timeout_s) && lockstep_join_timeout_s > 0.0))
+      problems.push_back("~lockstep_join_timeout_s must be > 0");
     if (!(std::isfinite(clock_period_s) && clock_period_s >= sim.step_s - 1e-9 &&
           clock_period_s <= 0.1 + 1e-9))
       problems.push_back("~clock_period_s must be in [step_s, 0.1] s");
@@ -96,6 +103,8 @@ NodeOptions ReadOptions(const ros::NodeHandle& pnh) {
   pnh.param("lockstep", o.lockstep, o.lockstep);
   pnh.param("lockstep_lag_s", o.sync.lag_s, o.sync.lag_s);
   pnh.param("lockstep_timeout_s", o.sync.timeout_s, o.sync.timeout_s);
+  pnh.param("lockstep_participants", o.lockstep_participants, o.lockstep_participants);
+  pnh.param("lockstep_join_timeout_s", o.lockstep_join_timeout_s, o.lockstep_join_timeout_s);
   pnh.param("clock_period_s", o.clock_period_s, o.clock_period_s);
   pnh.param("step_s", o.sim.step_s, o.sim.step_s);
   pnh.param("odom_rate_hz", o.sim.odom_rate_hz, o.sim.odom_rate_hz);
@@ -160,6 +169,8 @@ class SimulatorNode {
         step_ns_(static_cast<uint64_t>(std::llround(sim_->options().step_s * 1e9))),
         lockstep_(options.lockstep),
         sync_(options.sync),
+        participants_(options.lockstep ? options.lockstep_participants : 0),
+        join_timeout_s_(options.lockstep_join_timeout_s),
         clock_every_steps_(static_cast<uint64_t>(
             std::max(1LL, std::llround(options.clock_period_s / sim_->options().step_s)))) {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>(kClockTopic, 10);
@@ -214,8 +225,13 @@ class SimulatorNode {
   void Run() {
     ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
     ResetPacing();
+    const ros::WallTime join_deadline = ros::WallTime::now() + ros::WallDuration(join_timeout_s_);
     while (ros::ok()) {
       queue->callAvailable(ros::WallDuration(0.0));
+      if (participants_ > 0 && !WaitForJoins(join_deadline)) {
+        ResetPacing();
+        continue;
+      }
       if (paused_) {
         PublishClock();
         queue->callAvailable(ros::WallDuration(0.01));
@@ -261,6 +277,30 @@ class SimulatorNode {
       case ProgressSync::ReportOutcome::kUpdated:
         break;
     }
+  }
+
+  // Lockstep start: false while fewer than lockstep_participants nodes joined and the deadline is
+  // ahead (the clock holds, republished for nodes that start late); true from then on.
+  bool WaitForJoins(const ros::WallTime& deadline) {
+    const size_t joined = sync_.ActiveCount();
+    const bool late = ros::WallTime::now() >= deadline;
+    if (joined >= static_cast<size_t>(participants_) || late) {
+      if (late)
+        ROS_WARN("simulator: lockstep: only %zu of %d nodes joined within %.0f s (wall): starting "
+                 "the clock anyway", joined, participants_, join_timeout_s_);
+      else
+        ROS_INFO("simulator: lockstep: all %d nodes joined, the clock starts at %.3f s", participants_,
+                 sim_->time_s());
+      participants_ = 0;
+      return true;
+    }
+    if ((ros::WallTime::now() - last_hold_clock_).toSec() >= 0.1) {
+      clock_published_step_ = ~0ull;  // again: a node that connected since has no clock yet
+      PublishClock();
+      last_hold_clock_ = ros::WallTime::now();
+    }
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.01));
+    return false;
   }
 
   // Lockstep: holds the clock until every active node is done with the work due before the next
@@ -386,6 +426,9 @@ class SimulatorNode {
   const uint64_t step_ns_;
   const bool lockstep_;
   ProgressSync sync_;
+  int participants_;  // still to join before the clock starts (0: not waiting)
+  const double join_timeout_s_;
+  ros::WallTime last_hold_clock_;
   const uint64_t clock_every_steps_;
   uint64_t clock_published_step_ = ~0ull;
   double waited_s_ = 0.0, next_wait_report_s_ = 60.0;

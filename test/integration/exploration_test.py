@@ -92,9 +92,11 @@ class ExplorationTest(unittest.TestCase):
         states = ["none" if s is None else "%s %s" % (STATUS.get(s.status, s.status), s.reason)
                   for s in self.states]
         res = self.result or {}
-        return "strategy %s: states %s, outcome %s, coverage %s, sim duration %s" % (
-            self.strategy, states, res.get("outcome"), res.get("coverage_per_robot_at_end"),
-            res.get("duration_s"))
+        return ("strategy %s: states %s, collisions %s, outcome %s (%s), coverage %s, start gate %s, "
+                "sim duration %s s, wall %s s" % (
+                    self.strategy, states, self.collisions, res.get("outcome"), res.get("reason"),
+                    res.get("coverage_per_robot_at_end"), res.get("start_gate"),
+                    res.get("duration_s"), res.get("wall_time_s")))
 
     def test_1_every_navigator_finishes(self):
         for r, s in enumerate(self.states):

@@ -4,14 +4,14 @@ both commanded straight ahead (avoid mode) through `cmd` for 20 s of simulated t
 (the first encounter).
 They must avoid each other or stop: no collision, and both drove."""
 
-import math
+import time
 import unittest
 
 import rospy
 import rostest
 
 from coop_explore.msg import Command
-from operator_test_lib import Robots, run_for_sim, wait_for
+from operator_test_lib import Robots, run_for_sim, sim_now, wait_for
 
 
 class OperatorHeadOnTest(unittest.TestCase):
@@ -22,23 +22,21 @@ class OperatorHeadOnTest(unittest.TestCase):
                         "the operators did not start (no latched `stuck`)")
         for i in range(2):
             robots.command(i, 1.0, 0.0, Command.MODE_AVOID)
-        closest = [float("inf")]
-
-        def check():
-            a, b = robots.pose(0), robots.pose(1)
-            closest[0] = min(closest[0], math.hypot(a[0] - b[0], a[1] - b[1]))
-
-        self.assertTrue(run_for_sim(20.0, 120.0, check), "simulated time did not advance")
-        rospy.loginfo("head-on: closest centres %.2f m, collisions %d / %d, paths %.1f / %.1f m",
-                      closest[0], robots.collisions[0], robots.collisions[1], robots.path[0],
-                      robots.path[1])
-        for contact in robots.contacts:
-            rospy.loginfo("contact at %.2f s of robot %d, poses %s", *contact)
-        self.assertEqual(robots.collisions[0], 0)
-        self.assertEqual(robots.collisions[1], 0)
-        self.assertGreater(closest[0], 0.505, "the footprints overlapped")
-        self.assertGreater(robots.path[0], 1.0)
-        self.assertGreater(robots.path[1], 1.0)
+        started = (sim_now(), time.time())
+        advanced = run_for_sim(20.0, 120.0)
+        closest = robots.closest
+        summary = ("closest centres %.2f m, collisions %d / %d, paths %.1f / %.1f m, %.1f s sim in "
+                   "%.1f s wall, contacts %s" % (
+                       closest, robots.collisions[0], robots.collisions[1], robots.path[0],
+                       robots.path[1], sim_now() - started[0], time.time() - started[1],
+                       robots.contacts))
+        rospy.loginfo("head-on: %s", summary)
+        self.assertTrue(advanced, "simulated time did not advance: " + summary)
+        self.assertEqual(robots.collisions[0], 0, summary)
+        self.assertEqual(robots.collisions[1], 0, summary)
+        self.assertGreater(closest, 0.505, "the footprints overlapped: " + summary)
+        self.assertGreater(robots.path[0], 1.0, summary)
+        self.assertGreater(robots.path[1], 1.0, summary)
 
 
 if __name__ == "__main__":

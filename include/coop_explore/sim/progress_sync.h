@@ -16,7 +16,7 @@ struct ProgressSyncOptions {
   // what a node waits for after its input arrives (tf after a scan: one odometry period).
   double lag_s = 0.05;
   // A participant that holds the clock this long without progress is dropped [s, wall clock].
-  double timeout_s = 3.0;
+  double timeout_s = 10.0;
   std::vector<std::string> Validate() const;
 };
 
