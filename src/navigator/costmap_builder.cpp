@@ -190,22 +190,23 @@ const Costmap& CostmapBuilder::update(const OccupancyGrid& grid, UpdateStats* st
 
 int ClearRobotBodies(const std::vector<Eigen::Vector2d>& positions, double radius_m, int occupied_threshold,
                      OccupancyGrid* grid) {
-  const GridGeometry& g = grid->geometry;
-  const int reach = static_cast<int>(std::ceil(radius_m / g.resolution_m));
   int cleared = 0;
-  for (const Eigen::Vector2d& p : positions) {
-    if (!p.allFinite()) continue;
-    const Eigen::Vector2i centre = g.worldToCell(p);
-    for (int cy = std::max(0, centre.y() - reach); cy <= std::min(g.height - 1, centre.y() + reach); ++cy)
-      for (int cx = std::max(0, centre.x() - reach); cx <= std::min(g.width - 1, centre.x() + reach); ++cx) {
-        int8_t& cell = grid->cells[static_cast<size_t>(g.index(cx, cy))];
-        if (cell >= occupied_threshold && (g.cellToWorld(cx, cy) - p).norm() <= radius_m) {
-          cell = kFree;
-          ++cleared;
-        }
+  for (const Eigen::Vector2d& p : positions)
+    ForEachCellInDisk(grid->geometry, p, radius_m, [&](int i) {
+      int8_t& cell = grid->cells[static_cast<size_t>(i)];
+      if (cell >= occupied_threshold) {
+        cell = kFree;
+        ++cleared;
       }
-  }
+    });
   return cleared;
+}
+
+void MarkRobotBodies(const std::vector<Eigen::Vector2d>& positions, double radius_m,
+                     OccupancyGrid* grid) {
+  for (const Eigen::Vector2d& p : positions)
+    ForEachCellInDisk(grid->geometry, p, radius_m,
+                      [&](int i) { grid->cells[static_cast<size_t>(i)] = kOccupied; });
 }
 
 }  // namespace coop_explore

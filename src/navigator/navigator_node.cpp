@@ -81,6 +81,7 @@ std::optional<Config> LoadConfig(const ros::NodeHandle& pnh) {
   VisitParameters(c.loop, RosParamReader{pnh, &names, &errors});
   VisitParameters(c.strategy, RosParamReader{pnh, &names, &errors});
   c.loop.robot_id = c.robot_id;
+  c.loop.robot_body_radius_m = c.node.teammate_body_radius_m;
   if (c.node.base_frame.empty()) c.node.base_frame = "robot_" + std::to_string(c.robot_id) + "/base_link";
   for (const std::string& s : c.node.Validate()) errors.push_back(s);
   for (const std::string& s : c.loop.Validate()) errors.push_back("exploration: " + s);
@@ -168,6 +169,8 @@ class NavigatorNode {
       ros::Time stamp;
       if (const std::optional<Pose2D> pose = LookupPose(&stamp)) bodies.push_back(pose->translation());
       ClearRobotBodies(bodies, options_.teammate_body_radius_m, options_.costmap.occupied_threshold, &cleaned);
+      MarkRobotBodies(ParkedTeammates(ros::Time::now().toSec()), options_.teammate_body_radius_m,
+                      &cleaned);
     }
     CostmapBuilder::UpdateStats stats;
     costmap_builder_.update(cleaned, &stats);
@@ -194,13 +197,29 @@ class NavigatorNode {
     return list;
   }
 
-  // Positions of the other robots heard from recently (carved out of the costmap when planning);
-  // `right_of_way_only`: only those this robot gives way to (lower ids).
+  // A teammate that is done (FINISHED, FAILED) stays where it is: an obstacle, not traffic.
+  static bool Parked(const TeamMemberState& s) {
+    return s.status == robot_status::kFinished || s.status == robot_status::kFailed;
+  }
+
+  // Positions of the other robots on the move heard from recently (carved out of the costmap
+  // when planning, yielded to); `right_of_way_only`: only those this robot gives way to (lower
+  // ids).
   std::vector<Eigen::Vector2d> OtherRobots(double now_s, bool right_of_way_only = false) const {
     std::vector<Eigen::Vector2d> robots;
     for (const auto& entry : team_)
       if (std::abs(now_s - entry.second.stamp_s) <= options_.team_state_timeout_s &&
-          (!right_of_way_only || entry.first < config_.robot_id))
+          !Parked(entry.second) && (!right_of_way_only || entry.first < config_.robot_id))
+        robots.push_back(entry.second.pose.translation());
+    return robots;
+  }
+
+  // Positions of the parked teammates (a parked robot keeps publishing its state).
+  std::vector<Eigen::Vector2d> ParkedTeammates(double now_s) const {
+    std::vector<Eigen::Vector2d> robots;
+    for (const auto& entry : team_)
+      if (std::abs(now_s - entry.second.stamp_s) <= options_.team_state_timeout_s &&
+          Parked(entry.second))
         robots.push_back(entry.second.pose.translation());
     return robots;
   }

@@ -20,21 +20,14 @@ std::string Format(const Eigen::Vector2d& p) {
   return s.str();
 }
 
-// Sets cells within `radius_m` of `centre` that `carve(cell)` selects to `value`.
+// Sets blocked cells within `radius_m` of `centre` that `carve(cell)` selects to `value`.
 template <typename Pred>
 void CarveDisk(const GridGeometry& g, const Eigen::Vector2d& centre, double radius_m, uint16_t value,
                Pred carve, std::vector<uint16_t>* penalty) {
-  const Eigen::Vector2i c = g.worldToCell(centre);
-  const int r = static_cast<int>(std::ceil(radius_m / g.resolution_m));
-  const double r2 = radius_m * radius_m;
-  for (int y = c.y() - r; y <= c.y() + r; ++y)
-    for (int x = c.x() - r; x <= c.x() + r; ++x) {
-      if (!g.contains(x, y)) continue;
-      const bool own_cell = x == c.x() && y == c.y();
-      if (!own_cell && (g.cellToWorld(x, y) - centre).squaredNorm() > r2) continue;
-      const int i = g.index(x, y);
-      if ((*penalty)[static_cast<size_t>(i)] == kBlocked && carve(i)) (*penalty)[static_cast<size_t>(i)] = value;
-    }
+  ForEachCellInDisk(g, centre, radius_m, [&](int i) {
+    uint16_t& cell = (*penalty)[static_cast<size_t>(i)];
+    if (cell == kBlocked && carve(i)) cell = value;
+  });
 }
 
 

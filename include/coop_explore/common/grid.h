@@ -1,6 +1,7 @@
 #ifndef COOP_EXPLORE_COMMON_GRID_H_
 #define COOP_EXPLORE_COMMON_GRID_H_
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -54,6 +55,21 @@ struct Grid {
   T& at(int cx, int cy) { return cells[static_cast<size_t>(geometry.index(cx, cy))]; }
   const T& at(int cx, int cy) const { return cells[static_cast<size_t>(geometry.index(cx, cy))]; }
 };
+
+// Calls visit(index) for every cell of `g` whose centre is within `radius_m` of `centre`, and for
+// the cell holding `centre` (if inside the grid) even when the radius is smaller than a cell.
+template <typename Visit>
+void ForEachCellInDisk(const GridGeometry& g, const Eigen::Vector2d& centre, double radius_m,
+                       Visit visit) {
+  if (!centre.allFinite() || !(radius_m >= 0.0)) return;
+  const Eigen::Vector2i c = g.worldToCell(centre);
+  const int r = static_cast<int>(std::ceil(radius_m / g.resolution_m));
+  const double r2 = radius_m * radius_m;
+  for (int y = std::max(0, c.y() - r); y <= std::min(g.height - 1, c.y() + r); ++y)
+    for (int x = std::max(0, c.x() - r); x <= std::min(g.width - 1, c.x() + r); ++x)
+      if ((x == c.x() && y == c.y()) || (g.cellToWorld(x, y) - centre).squaredNorm() <= r2)
+        visit(g.index(x, y));
+}
 
 // Occupancy values as nav_msgs/OccupancyGrid carries them.
 constexpr int8_t kFree = 0;

@@ -75,6 +75,12 @@ Costmap BuildCostmap(const OccupancyGrid& grid, const CostmapOptions& options);
 int ClearRobotBodies(const std::vector<Eigen::Vector2d>& positions, double radius_m, int occupied_threshold,
                      OccupancyGrid* grid);
 
+// Every cell whose centre is within `radius_m` of one of `positions` becomes occupied: a teammate
+// parked there for good (FINISHED, FAILED) is an obstacle to plan around, and the unknown cells
+// under it, which no laser will ever see, are no frontier.
+void MarkRobotBodies(const std::vector<Eigen::Vector2d>& positions, double radius_m,
+                     OccupancyGrid* grid);
+
 }  // namespace coop_explore
 
 #endif  // COOP_EXPLORE_NAVIGATOR_COSTMAP_BUILDER_H_

@@ -30,6 +30,7 @@ std::vector<std::string> ExplorationLoopOptions::Validate() const {
       problems.push_back(std::string(name) + " must be >= 0 (got " + Format(value) + ")");
   };
   if (robot_id < 0) problems.push_back("robot_id must be >= 0 (got " + std::to_string(robot_id) + ")");
+  non_negative("robot_body_radius_m", robot_body_radius_m);
   non_negative("goal_distance_m", goal_distance_m);
   positive("recheck_period_s", recheck_period_s);
   non_negative("min_decision_interval_s", min_decision_interval_s);
@@ -158,7 +159,14 @@ ExplorationStep ExplorationLoop::update(double now_s, const Pose2D& pose, const 
   const std::vector<TeamMemberState> fresh =
       FilterTeamStates(team, options_.robot_id, now_s, options_.team_state_timeout_s,
                        options_.only_exploring_teammates);
-  ExplorationStep step = decideNow(now_s, pose, costmap, fresh);
+  std::vector<Eigen::Vector2d> bodies;
+  if (options_.robot_body_radius_m > 0.0) {
+    bodies.push_back(pose.translation());
+    for (const TeamMemberState& s : FilterTeamStates(team, options_.robot_id, now_s,
+                                                     options_.team_state_timeout_s, false))
+      bodies.push_back(s.pose.translation());
+  }
+  ExplorationStep step = decideNow(now_s, pose, costmap, fresh, bodies);
   last_step_ = step;
   last_step_.frontiers.clear();
   return step;
@@ -166,8 +174,10 @@ ExplorationStep ExplorationLoop::update(double now_s, const Pose2D& pose, const 
 
 ExplorationStep ExplorationLoop::decideNow(double now_s, const Pose2D& pose,
                                            const Costmap& costmap,
-                                           const std::vector<TeamMemberState>& fresh_team) {
-  const std::vector<BlacklistedPoint> active = blacklist(now_s);
+                                           const std::vector<TeamMemberState>& fresh_team,
+                                           const std::vector<Eigen::Vector2d>& bodies) {
+  std::vector<BlacklistedPoint> active = blacklist(now_s);
+  for (const Eigen::Vector2d& body : bodies) active.push_back({body, options_.robot_body_radius_m});
   const StrategyInput input =
       BuildStrategyInput(costmap, options_.robot_id, pose, fresh_team, now_s, strategy_->needs(),
                          options_.input, active, &workspace_);

@@ -150,10 +150,13 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
 
   if (needs.multiwave) {
     // Sources by robot id, so every robot of the team computes the same partition (equal travel:
-    // the smaller id).
+    // the smaller id). A WAITING teammate claims no region: it pursues no frontier, and if it
+    // did, two robots could each leave the last frontiers to the other and wait forever (one of
+    // them has it blacklisted, or it lies under the other's body).
     std::vector<std::pair<int, int>> robots = {{robot_id, in.robot_cell}};
     for (size_t i = 0; i < team.size(); ++i)
-      if (team_cells[i] >= 0) robots.emplace_back(team[i].robot_id, team_cells[i]);
+      if (team_cells[i] >= 0 && team[i].status != robot_status::kWaiting)
+        robots.emplace_back(team[i].robot_id, team_cells[i]);
     std::sort(robots.begin(), robots.end());
     std::vector<WavefrontSource> sources;
     for (const auto& [id, cell] : robots) sources.push_back({cell, id, 0});

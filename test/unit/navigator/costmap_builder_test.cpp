@@ -170,5 +170,30 @@ TEST(ClearRobotBodies, ClearsOnlyCellsWithinTheRadiusOfTheRobots) {
   }
 }
 
+// A parked teammate in a 1 m corridor with unknown space under its rear: its disk becomes
+// occupied (free and unknown cells alike), so the corridor is closed and no frontier cell is
+// left under it; everything outside the disk is untouched.
+TEST(MarkRobotBodies, MarksTheWholeDiskOccupied) {
+  OccupancyGrid grid = testing::MakeGrid(80, 40, 0.05);
+  testing::FillBox(&grid, 0.0, 0.0, 4.0, 0.5, kOccupied);  // corridor walls
+  testing::FillBox(&grid, 0.0, 1.5, 4.0, 2.0, kOccupied);
+  const Eigen::Vector2d parked(2.0, 1.0);
+  testing::FillBox(&grid, 1.7, 0.8, 2.0, 1.2, kUnknown);  // never seen: under its body
+  const OccupancyGrid before = grid;
+  MarkRobotBodies({parked, {std::nan(""), 1.0}}, 0.45, &grid);
+  for (int i = 0; i < grid.geometry.size(); ++i) {
+    const double d = (grid.geometry.indexToWorld(i) - parked).norm();
+    if (d <= 0.45)
+      EXPECT_EQ(grid.cells[static_cast<size_t>(i)], kOccupied) << i;
+    else
+      EXPECT_EQ(grid.cells[static_cast<size_t>(i)], before.cells[static_cast<size_t>(i)]) << i;
+  }
+  // Across the corridor at the robot at most a cell is left free next to each wall (the
+  // costmap's inflation closes it).
+  for (double y = 0.575; y < 1.45; y += 0.05)
+    EXPECT_EQ(grid.cells[static_cast<size_t>(grid.geometry.worldToIndex({2.0, y}))], kOccupied)
+        << y;
+}
+
 }  // namespace
 }  // namespace coop_explore

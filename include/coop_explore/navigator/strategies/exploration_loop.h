@@ -18,6 +18,10 @@ namespace coop_explore {
 // repetitive rechecking every 3 s). Defaults are the paper's.
 struct ExplorationLoopOptions {
   int robot_id = 0;
+  // Frontier cells this close to a robot (this one, any teammate heard from recently) are under
+  // its body: no laser sees them while it stands there, so they are no target (0: off). The
+  // navigator sets it to its teammate_body_radius_m.
+  double robot_body_radius_m = 0.0;
   // Decide again when the robot is closer than this to its target.
   double goal_distance_m = 3.0;
   // Re-run the strategy this often even when far from the target (repetitive rechecking).
@@ -104,8 +108,10 @@ class ExplorationLoop {
     int failures;
   };
   void addFailure(const Eigen::Vector2d& point, double now_s);
+  // `bodies`: where robots stand (frontier cells under them are left out).
   ExplorationStep decideNow(double now_s, const Pose2D& pose, const Costmap& costmap,
-                            const std::vector<TeamMemberState>& fresh_team);
+                            const std::vector<TeamMemberState>& fresh_team,
+                            const std::vector<Eigen::Vector2d>& bodies);
 
   const ExplorationLoopOptions options_;
   std::unique_ptr<ExplorationStrategy> strategy_;

@@ -240,6 +240,32 @@ TEST_F(ExplorationLoopTest, ATargetThatStaysAFrontierAfterArrivalIsBlacklisted) 
   EXPECT_EQ(loop->blacklist(4.5).size(), 1u);
 }
 
+// Frontier cells under a robot's body (its own, a teammate's of any status) are no target: no
+// laser sees them while the robot stands there.
+TEST_F(ExplorationLoopTest, FrontierCellsUnderARobotBodyAreNoTarget) {
+  options_.robot_body_radius_m = 1.0;  // 1 m cells: the cell and its 4 neighbours
+  const Costmap c = MakeCostmap(kCorridor);
+  const Pose2D middle = PoseAt(c, 14, 1);
+  // A teammate (done, parked) stands on the left frontier: robot 0 goes right although the left
+  // one is nearer.
+  auto loop = Make("nearest_frontier");
+  const std::vector<TeamMemberState> parked = {
+      Member(1, PoseAt(c, 1, 1), 0.0, robot_status::kFinished)};
+  ExplorationStep s = loop->update(0.0, middle, c, parked);
+  ASSERT_EQ(s.kind, Step::kNewTarget);
+  EXPECT_GT(s.target.x(), 20.0);
+  // Standing on the left frontier itself, it goes right too.
+  auto standing = Make("nearest_frontier");
+  s = standing->update(0.0, PoseAt(c, 1, 1), c, {});
+  ASSERT_EQ(s.kind, Step::kNewTarget);
+  EXPECT_GT(s.target.x(), 20.0);
+  // Without the radius, the left one.
+  options_.robot_body_radius_m = 0.0;
+  s = Make("nearest_frontier")->update(0.0, middle, c, parked);
+  ASSERT_EQ(s.kind, Step::kNewTarget);
+  EXPECT_LT(s.target.x(), 2.0);
+}
+
 TEST(FilterTeamStates, DropsOwnStaleFutureInvalidAndInactiveStates) {
   const Pose2D p{1.0, 2.0, 0.0};
   std::vector<TeamMemberState> in = {

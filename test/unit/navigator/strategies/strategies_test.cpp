@@ -109,6 +109,15 @@ TEST(Strategies, LockFallsBackToNearestFrontierOrWaits) {
 
   // The robot in front is not locked.
   EXPECT_EQ(Decide(*wait, c, 1, r1, {Member(0, r0)}).kind, Kind::kTarget);
+  // A robot in front that waits itself claims no region (both waiting would wait forever):
+  // robot 0 goes to the frontier, in both multiwave variants.
+  const std::vector<TeamMemberState> waiting_team = {Member(1, r1, 0.0, robot_status::kWaiting)};
+  for (ExplorationStrategy* s : {multiwave.get(), wait.get()}) {
+    const StrategyDecision unlocked = Decide(*s, c, 0, r0, waiting_team);
+    ASSERT_EQ(unlocked.kind, Kind::kTarget) << s->name();
+    EXPECT_EQ(unlocked.target_cell, expected.target_cell) << s->name();
+    EXPECT_EQ(unlocked.reason.find("lock"), std::string::npos) << s->name();
+  }
   // The lock resolves when a frontier appears in robot 0's region.
   std::vector<std::string> opened = kDeadEnd;
   opened[1][0] = '?';
