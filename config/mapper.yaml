@@ -65,6 +65,11 @@ loop_agreement_m: 0.2  # [m] larger closures need a second closure implying the 
 loop_agreement_rad: 0.05  # [rad] ... and this
 loop_pending_keyframes: 10  # [keyframes] an unconfirmed closure waits this long for confirmation
 optimize_min_keyframes: 5  # [keyframes] optimise after a closure once this many keyframes were added since the last optimisation
+team_prior_max_disagreement_m: 0.5  # [m] another robot's keyframe starts from its sender's estimate unless that is further than this from where this graph's estimate of its previous keyframe and the odometry put it
+team_prior_max_disagreement_rad: 0.3  # [rad] the same, in heading
+region_radius_m: 6.0  # [m] the optimisation after closures first frees only the keyframes added since the last one and those within this radius of the closures (0 = always the whole graph)
+region_max_boundary_chi2: 9.0  # [-] if the region's solve raised the chi2 of an odometry or match edge between it and the rest by more than this, the whole graph is optimised after it
+region_min_keyframes: 1500  # [keyframes] smaller graphs are always optimised whole (cheap; regions alone made small graphs' intermediate estimates, and so the final map, worse)
 regrid_tolerance_m: 0.05  # [m] keyframes an optimisation moved by less than this (translation + turn x longest beam) keep their cells; the others are redrawn, batched, when the map is next asked for
 max_invalid_beam_fraction: 0.5  # [1] scans with more NaN / negative beams than this fraction are dropped
 

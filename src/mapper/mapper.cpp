@@ -58,6 +58,8 @@ std::vector<std::string> MapperOptions::Validate() const {
   fraction(min_match_score, "min_match_score");
   positive(front_end_max_correction_m, "front_end_max_correction_m");
   positive(front_end_max_correction_rad, "front_end_max_correction_rad");
+  non_negative(team_prior_max_disagreement_m, "team_prior_max_disagreement_m");
+  non_negative(team_prior_max_disagreement_rad, "team_prior_max_disagreement_rad");
   positive(odom_sigma_xy_m, "odom_sigma_xy_m");
   non_negative(odom_sigma_xy_per_m, "odom_sigma_xy_per_m");
   positive(odom_sigma_theta_rad, "odom_sigma_theta_rad");
@@ -81,6 +83,9 @@ std::vector<std::string> MapperOptions::Validate() const {
   positive(loop_agreement_rad, "loop_agreement_rad");
   if (loop_pending_keyframes < 1) p.push_back("loop_pending_keyframes must be >= 1");
   if (optimize_min_keyframes < 1) p.push_back("optimize_min_keyframes must be >= 1");
+  non_negative(region_radius_m, "region_radius_m");
+  positive(region_max_boundary_chi2, "region_max_boundary_chi2");
+  if (region_min_keyframes < 0) p.push_back("region_min_keyframes must be >= 0");
   positive(regrid_tolerance_m, "regrid_tolerance_m");
   fraction(max_invalid_beam_fraction, "max_invalid_beam_fraction");
   if (loop_search_window_m < local_search_window_m)
@@ -194,14 +199,22 @@ int Mapper::Insert(Keyframe kf) {
   if (!layouts_[static_cast<size_t>(r)]) layouts_[static_cast<size_t>(r)] = kf.scan.layout;
 
   // Initial estimate: keyframe 0 sits at the known start pose (odometry starts there); an own
-  // keyframe follows the odometry from the previous one; another robot's comes with its estimate.
+  // keyframe follows the odometry from the previous one; another robot's comes with its sender's
+  // estimate, unless that is far from where the odometry from its predecessor (seq - 1) puts it in
+  // this graph: then the sender's estimate predates or lacks corrections this graph made, and the
+  // odometry prediction is taken.
   Pose2D initial = kf.slam_pose;
   const bool fixed = s == 0;
+  const auto previous = s > 0 ? chain.find(s - 1) : chain.end();
   if (fixed) {
     initial = starts_[static_cast<size_t>(r)] * kf.odom_pose;
-  } else if (r == robot_id_ && !chain.empty()) {
-    const Node& prev = nodes_[static_cast<size_t>(chain.rbegin()->second)];
-    initial = EstimateOf(chain.rbegin()->second) * Between(prev.keyframe.odom_pose, kf.odom_pose);
+  } else if (previous != chain.end()) {
+    const Node& prev = nodes_[static_cast<size_t>(previous->second)];
+    const Pose2D predicted = EstimateOf(previous->second) * Between(prev.keyframe.odom_pose, kf.odom_pose);
+    if (r == robot_id_ ||
+        (predicted.translation() - initial.translation()).norm() > options_.team_prior_max_disagreement_m ||
+        std::abs(NormalizeAngle(predicted.theta - initial.theta)) > options_.team_prior_max_disagreement_rad)
+      initial = predicted;
   }
   Node node;
   node.points = ScanPoints(kf.scan, kf.sensor_offset, options_.match_max_range_m,
@@ -265,9 +278,10 @@ int Mapper::Insert(Keyframe kf) {
   LoopClosures(id);
   ++keyframes_since_optimization_;
   ++graph_revision_;
+  added_since_optimization_.push_back(id);
   if (optimize_now_ || (closures_since_optimization_ > 0 &&
                         keyframes_since_optimization_ >= options_.optimize_min_keyframes))
-    Optimize();
+    OptimizeAfterClosures();
   return id;
 }
 
@@ -487,15 +501,64 @@ void Mapper::AddLoopEdge(const PendingClosure& closure) {
   e.information = closure.information;
   e.type = EdgeType::kLoopClosure;
   graph_.AddEdge(e);
+  closure_ends_.push_back(e.from);
+  closure_ends_.push_back(e.to);
   ++loop_closures_;
   ++closures_since_optimization_;
 }
 
 void Mapper::Optimize() {
   const auto t0 = std::chrono::steady_clock::now();
-  graph_.Optimize();
-  last_optimization_s_ = Seconds(t0);
+  last_optimization_ = graph_.Optimize();
+  ++full_optimizations_;
+  FinishOptimization(t0);
+}
+
+void Mapper::OptimizeAfterClosures() {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<int> region;
+  const bool use_region = options_.region_radius_m > 0.0 &&
+                          static_cast<int>(nodes_.size()) >= options_.region_min_keyframes;
+  if (use_region) {
+    std::vector<bool> in(nodes_.size(), false);
+    for (int n : added_since_optimization_) in[static_cast<size_t>(n)] = true;
+    std::vector<Eigen::Vector2d> centres;
+    for (int n : closure_ends_) centres.push_back(EstimateOf(n).translation());
+    const double r2 = options_.region_radius_m * options_.region_radius_m;
+    for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) {
+      const Eigen::Vector2d p = EstimateOf(n).translation();
+      for (const Eigen::Vector2d& c : centres)
+        if ((p - c).squaredNorm() <= r2) {
+          in[static_cast<size_t>(n)] = true;
+          break;
+        }
+      if (in[static_cast<size_t>(n)]) region.push_back(n);
+    }
+  }
+  const bool region_first = use_region && 2 * region.size() <= nodes_.size();
+  bool full = !region_first;
+  if (region_first) {
+    last_optimization_ = graph_.OptimizeRegion(region);
+    full = last_optimization_.boundary_chi2_max > options_.region_max_boundary_chi2;
+  }
+  if (full) {
+    const OptimizationSummary region_summary = last_optimization_;
+    last_optimization_ = graph_.Optimize();
+    if (region_first) {
+      last_optimization_.build_s += region_summary.build_s;
+      last_optimization_.solve_s += region_summary.solve_s;
+      last_optimization_.iterations += region_summary.iterations;
+    }
+    ++full_optimizations_;
+  }
+  FinishOptimization(t0);
+}
+
+void Mapper::FinishOptimization(std::chrono::steady_clock::time_point started) {
+  last_optimization_s_ = Seconds(started);
   ++optimizations_;
+  added_since_optimization_.clear();
+  closure_ends_.clear();
   keyframes_since_optimization_ = 0;
   closures_since_optimization_ = 0;
   optimize_now_ = false;
@@ -556,6 +619,7 @@ MapperStats Mapper::Stats() const {
   st.loop_closures = loop_closures_;
   st.rejected_loop_closures = rejected_loop_closures_;
   st.optimizations = optimizations_;
+  st.full_optimizations = full_optimizations_;
   st.implausible_matches = implausible_matches_;
   return st;
 }

@@ -21,5 +21,5 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/test/integration/mapper_two_robots.test)
 endif()
 
 if(TARGET coop_sim AND EXISTS ${PROJECT_SOURCE_DIR}/test/bench/mapper_bench.cpp)
-  coop_add_bench(mapper SOURCES test/bench/mapper_bench.cpp LIBS coop_mapper coop_sim)
+  coop_add_bench(mapper SOURCES test/bench/mapper_bench.cpp LIBS coop_mapper coop_sim opencv_imgcodecs)
 endif()

@@ -1,7 +1,9 @@
 #include "coop_explore/mapper/pose_graph.h"
 
+#include <algorithm>
 #include <array>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -118,12 +120,33 @@ void PoseGraph::ClearPrior(int node) {
     }
 }
 
-OptimizationSummary PoseGraph::Optimize() {
+OptimizationSummary PoseGraph::Optimize() { return Solve(nullptr); }
+
+OptimizationSummary PoseGraph::OptimizeRegion(const std::vector<int>& nodes) {
+  std::vector<bool> in_region(poses_.size(), false);
+  for (int n : nodes) in_region[static_cast<size_t>(n)] = true;
+  return Solve(&in_region);
+}
+
+double PoseGraph::EdgeChi2(const PoseGraphEdge& e) const {
+  const Pose2D& a = poses_[static_cast<size_t>(e.from)];
+  const Pose2D& b = poses_[static_cast<size_t>(e.to)];
+  const Pose2D d = Between(a, b);
+  const Eigen::Vector3d err(d.x - e.measurement.x, d.y - e.measurement.y,
+                            NormalizeAngle(d.theta - e.measurement.theta));
+  // The residual's x, y are in a's frame, as Between gives them.
+  return err.dot(e.information * err);
+}
+
+OptimizationSummary PoseGraph::Solve(const std::vector<bool>* in_region) {
   OptimizationSummary out;
   if (poses_.empty()) {
     out.converged = true;
     return out;
   }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto free = [&](size_t i) { return !fixed_[i] && (!in_region || (*in_region)[i]); };
+  auto touches = [&](int node) { return !in_region || (*in_region)[static_cast<size_t>(node)]; };
   std::vector<std::array<double, 3>> values(poses_.size());
   for (size_t i = 0; i < poses_.size(); ++i) values[i] = {poses_[i].x, poses_[i].y, poses_[i].theta};
 
@@ -131,7 +154,7 @@ OptimizationSummary PoseGraph::Optimize() {
   ceres::LossFunction* loop_loss = new ceres::CauchyLoss(options_.loop_closure_loss_scale);
   bool loss_used = false;
   for (const PoseGraphEdge& e : edges_) {
-    if (!e.active) continue;
+    if (!e.active || !(touches(e.from) || touches(e.to))) continue;
     auto* cost = new RelativePoseCost(e.measurement, SqrtInformation(e.information));
     ceres::LossFunction* loss = nullptr;
     if (e.type == EdgeType::kLoopClosure) {
@@ -141,6 +164,7 @@ OptimizationSummary PoseGraph::Optimize() {
     problem.AddResidualBlock(cost, loss, values[e.from].data(), values[e.to].data());
   }
   for (const Prior& p : priors_) {
+    if (!touches(p.node)) continue;
     auto* cost = new ceres::AutoDiffCostFunction<PriorError, 3, 3>(
         new PriorError(p.pose, SqrtInformation(p.information)));
     problem.AddResidualBlock(cost, nullptr, values[p.node].data());
@@ -148,10 +172,11 @@ OptimizationSummary PoseGraph::Optimize() {
   bool any_free = false;
   for (size_t i = 0; i < poses_.size(); ++i) {
     if (!problem.HasParameterBlock(values[i].data())) continue;
-    if (fixed_[i]) {
-      problem.SetParameterBlockConstant(values[i].data());
-    } else {
+    if (free(i)) {
       any_free = true;
+      ++out.free_nodes;
+    } else {
+      problem.SetParameterBlockConstant(values[i].data());
     }
   }
   if (!loss_used) delete loop_loss;
@@ -159,17 +184,33 @@ OptimizationSummary PoseGraph::Optimize() {
     out.converged = true;
     return out;
   }
+  std::vector<std::pair<size_t, double>> boundary;  // edge, chi2 before the solve
+  if (in_region)
+    for (size_t i = 0; i < edges_.size(); ++i) {
+      const PoseGraphEdge& e = edges_[i];
+      if (e.active && e.type != EdgeType::kLoopClosure && touches(e.from) != touches(e.to))
+        boundary.push_back({i, EdgeChi2(e)});
+    }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  // Eigen's simplicial LDLT: about twice as fast as CHOLMOD's supernodal factorisation on these
+  // graphs (3 x 3 blocks: a supernode's BLAS calls do not pay off), and CXSparse is deprecated.
+  if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
+    solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   solver.max_num_iterations = options_.max_iterations;
   solver.function_tolerance = options_.function_tolerance;
   solver.num_threads = 1;
   solver.minimizer_progress_to_stdout = false;
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
+  const auto t1 = std::chrono::steady_clock::now();
+  out.build_s = std::chrono::duration<double>(t1 - t0).count();
   ceres::Solve(solver, &problem, &summary);
+  out.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   for (size_t i = 0; i < poses_.size(); ++i)
-    if (!fixed_[i]) poses_[i] = {values[i][0], values[i][1], NormalizeAngle(values[i][2])};
+    if (free(i)) poses_[i] = {values[i][0], values[i][1], NormalizeAngle(values[i][2])};
+  for (const auto& [edge, before] : boundary)
+    out.boundary_chi2_max = std::max(out.boundary_chi2_max, EdgeChi2(edges_[edge]) - before);
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.initial_cost = summary.initial_cost;

@@ -16,6 +16,7 @@
 // Times are wall-clock on this machine (see "machine"), single-threaded.
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -24,8 +25,10 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "coop_explore/common/random.h"
@@ -191,6 +194,44 @@ double Accuracy(const OccupancyGrid& map, const OccupancyGrid& truth, long* know
   return known ? static_cast<double>(agree) / known : 0.0;
 }
 
+// With COOP_MAPPER_BENCH_IMAGES=<dir>: writes <dir>/<world>_diff.png, the map against the truth
+// (in the truth's cells, y up): grey = truth occupied, unknown in the map; white / black = map free /
+// occupied, agreeing; red = map occupied where the truth is free (within one cell); blue = map
+// free where the truth is occupied; robot 0's estimates of the keyframes: green dots, with a
+// yellow line to the true pose when more than 0.1 m off.
+void WriteDiffImage(const std::string& path, const OccupancyGrid& map, const OccupancyGrid& truth,
+                    const std::vector<std::pair<Pose2D, Pose2D>>& keyframes) {
+  const GridGeometry& g = truth.geometry;
+  cv::Mat img(g.height, g.width, CV_8UC3, cv::Scalar(230, 230, 230));
+  for (int i = 0; i < g.size(); ++i)
+    if (truth.cells[i] == kOccupied) img.at<cv::Vec3b>(g.height - 1 - g.cellY(i), g.cellX(i)) = {150, 150, 150};
+  for (int i = 0; i < map.geometry.size(); ++i) {
+    const int8_t v = map.cells[i];
+    if (v == kUnknown) continue;
+    const Eigen::Vector2i c = g.worldToCell(map.geometry.indexToWorld(i));
+    if (!g.contains(c.x(), c.y())) continue;
+    bool ok = false;
+    for (int dx = -1; dx <= 1 && !ok; ++dx)
+      for (int dy = -1; dy <= 1 && !ok; ++dy)
+        if (g.contains(c.x() + dx, c.y() + dy) &&
+            truth.at(c.x() + dx, c.y() + dy) == (v == kOccupied ? kOccupied : kFree))
+          ok = true;
+    cv::Vec3b colour = v == kOccupied ? cv::Vec3b(0, 0, 0) : cv::Vec3b(255, 255, 255);
+    if (!ok) colour = v == kOccupied ? cv::Vec3b(0, 0, 255) : cv::Vec3b(255, 0, 0);
+    img.at<cv::Vec3b>(g.height - 1 - c.y(), c.x()) = colour;
+  }
+  auto pixel = [&](const Pose2D& p) {
+    const Eigen::Vector2i c = g.worldToCell(p.translation());
+    return cv::Point(c.x(), g.height - 1 - c.y());
+  };
+  for (const auto& [estimate, real] : keyframes) {
+    if ((estimate.translation() - real.translation()).norm() > 0.1)
+      cv::line(img, pixel(estimate), pixel(real), cv::Scalar(0, 220, 255), 1);
+    cv::circle(img, pixel(estimate), 1, cv::Scalar(0, 170, 0), cv::FILLED);
+  }
+  cv::imwrite(path, img);
+}
+
 // The team drives `length_m` each through `world_name`; every robot runs its own mapper.
 std::string RunWorld(const std::string& world_name, double length_m, uint64_t seed,
                      const mapper::MapperOptions& options) {
@@ -274,6 +315,13 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   const OccupancyGrid map = m0.Map();
   long known = 0;
   const double accuracy = Accuracy(map, world.grid, &known);
+  if (const char* dir = std::getenv("COOP_MAPPER_BENCH_IMAGES")) {
+    std::vector<std::pair<Pose2D, Pose2D>> keyframes;
+    for (int i = 0; i < n; ++i)
+      for (const auto& [seq, truth] : runs[i].keyframe_truth)
+        if (const auto est = m0.KeyframePose(i, seq)) keyframes.push_back({*est, truth});
+    WriteDiffImage(std::string(dir) + "/" + world_name + "_diff.png", map, world.grid, keyframes);
+  }
   char buf[8192];
   std::string robots = "[";
   double worst_rmse = 0.0;
@@ -342,9 +390,11 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
     rngs.push_back(MakeRandomStream(seed, "large/robot_" + std::to_string(i)));
   }
   std::vector<uint32_t> seq(n, 0);
+  std::vector<std::tuple<int, uint32_t, Pose2D>> keyframe_truth;  // robot, seq, true pose
   std::vector<Pose2D> last(n);
   std::vector<bool> started(n, false);
-  Stats optimization_ms;
+  Stats optimization_ms, optimization_iterations, optimization_build_ms, optimization_solve_ms;
+  Stats full_optimization_ms, region_optimization_ms, region_free_nodes;
   std::vector<float> ranges;
   const auto t_all = Clock::now();
   Stats map_ms;  // Map() every 2 s of sim time, as the node publishes it
@@ -365,11 +415,14 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
       last[i] = odom[i].pose();
       laser_sim.Scan(truth[i][t], world.robots[i].laser, {}, &rngs[i], &ranges);
       const uint32_t before = mapper.Stats().optimizations;
+      const uint32_t full_before = mapper.Stats().full_optimizations;
       if (i == 0) {
         std::string problem;
-        mapper.AddOwnScan(MakeScan(world.robots[i].laser, ranges), t * 0.1, odom[i].pose(),
-                          world.robots[i].laser.mount, &problem);
+        const auto kf = mapper.AddOwnScan(MakeScan(world.robots[i].laser, ranges), t * 0.1, odom[i].pose(),
+                                          world.robots[i].laser.mount, &problem);
+        if (kf) keyframe_truth.push_back({0, kf->seq, truth[0][t]});
       } else {
+        keyframe_truth.push_back({i, seq[i], truth[i][t]});
         mapper::Keyframe kf;
         kf.robot_id = i;
         kf.seq = seq[i]++;
@@ -381,8 +434,19 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
         kf.slam_pose = starts[i] * odom[i].pose();
         mapper.AddTeamKeyframe(kf);
       }
-      if (mapper.Stats().optimizations != before && mapper.Stats().total_keyframes > 0.8 * target)
+      if (mapper.Stats().optimizations != before && mapper.Stats().total_keyframes > 0.8 * target) {
         optimization_ms.add(mapper.lastOptimizationSeconds() * 1e3);
+        const mapper::OptimizationSummary& o = mapper.lastOptimization();
+        optimization_iterations.add(o.iterations);
+        optimization_build_ms.add(o.build_s * 1e3);
+        optimization_solve_ms.add(o.solve_s * 1e3);
+        if (mapper.Stats().full_optimizations != full_before) {
+          full_optimization_ms.add(mapper.lastOptimizationSeconds() * 1e3);
+        } else {
+          region_optimization_ms.add(mapper.lastOptimizationSeconds() * 1e3);
+          region_free_nodes.add(o.free_nodes);
+        }
+      }
     }
     if (!any) break;
   }
@@ -390,6 +454,10 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
   const auto t_opt = Clock::now();
   mapper.Optimize();
   const double warm_ms = Ms(t_opt);
+  double se = 0.0;
+  for (const auto& [robot, s, real] : keyframe_truth)
+    if (const auto est = mapper.KeyframePose(robot, s)) se += (est->translation() - real.translation()).squaredNorm();
+  const double ate = std::sqrt(se / std::max<size_t>(1, keyframe_truth.size()));
   // Full grid rebuild: every keyframe rendered again into an empty grid.
   const auto t_grid = Clock::now();
   mapper.RebuildGrid();
@@ -399,13 +467,23 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
   const size_t grid_bytes = mapper.grid().memoryBytes();
   char buf[2048];
   std::snprintf(buf, sizeof buf,
-                "{\"keyframes\": %u, \"loop_closures\": %u, \"optimizations\": %u, "
+                "{\"keyframes\": %u, \"ate_rmse_m\": %.4f, \"loop_closures\": %u, \"optimizations\": %u, "
                 "\"optimization_ms_mean_above_80pct\": %.2f, \"optimization_ms_max_above_80pct\": %.2f, "
+                "\"optimization_iterations_mean_above_80pct\": %.1f, \"optimization_iterations_max_above_80pct\": %.0f, "
+                "\"optimization_build_ms_mean_above_80pct\": %.2f, \"optimization_solve_ms_mean_above_80pct\": %.2f, "
+                "\"region_optimizations_above_80pct\": %zu, \"region_optimization_ms_mean\": %.2f, "
+                "\"region_optimization_ms_max\": %.2f, \"region_free_keyframes_mean\": %.0f, "
+                "\"full_optimizations_above_80pct\": %zu, \"full_optimization_ms_mean\": %.2f, "
+                "\"full_optimization_ms_max\": %.2f, "
                 "\"optimization_ms_final\": %.2f, \"grid_rebuild_ms\": %.1f, "
                 "\"memory_bytes_per_1000_keyframes_without_grid\": %.0f, \"grid_bytes\": %zu, \"build_s\": %.1f, "
                 "\"map_ms_mean\": %.2f, \"map_ms_max\": %.2f, \"redrawn_keyframes\": %lu}",
-                st.total_keyframes, st.loop_closures, st.optimizations, optimization_ms.mean(),
-                optimization_ms.max(), warm_ms, rebuild_ms,
+                st.total_keyframes, ate, st.loop_closures, st.optimizations, optimization_ms.mean(),
+                optimization_ms.max(), optimization_iterations.mean(), optimization_iterations.max(),
+                optimization_build_ms.mean(), optimization_solve_ms.mean(), region_optimization_ms.v.size(),
+                region_optimization_ms.mean(), region_optimization_ms.max(), region_free_nodes.mean(),
+                full_optimization_ms.v.size(), full_optimization_ms.mean(), full_optimization_ms.max(), warm_ms,
+                rebuild_ms,
                 (bytes - grid_bytes) * 1000.0 / std::max<uint32_t>(1, st.total_keyframes), grid_bytes, build_s,
                 map_ms.mean(), map_ms.max(), static_cast<unsigned long>(mapper.redrawnKeyframes()));
   return buf;

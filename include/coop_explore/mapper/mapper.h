@@ -1,6 +1,7 @@
 #ifndef COOP_EXPLORE_MAPPER_MAPPER_H_
 #define COOP_EXPLORE_MAPPER_MAPPER_H_
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -43,6 +44,10 @@ struct MapperOptions {
   // the near face seen before passing a door).
   double front_end_max_correction_m = 0.15;
   double front_end_max_correction_rad = 0.15;
+  // Another robot's keyframe starts from its sender's estimate, unless that is further than this
+  // from where this graph's estimate of the sender's previous keyframe and the odometry put it.
+  double team_prior_max_disagreement_m = 0.5;
+  double team_prior_max_disagreement_rad = 0.3;
   // Odometry edge noise: sigma_xy = a + b * distance, sigma_theta = c + d * |turn| + e * distance.
   double odom_sigma_xy_m = 0.02;
   double odom_sigma_xy_per_m = 0.1;
@@ -78,6 +83,16 @@ struct MapperOptions {
   // Optimise after a closure once this many keyframes were added since the last optimisation
   // (a closure moving a keyframe by more than loop_direct_accept_m optimises at once).
   int optimize_min_keyframes = 5;
+  // The optimisation after closures first frees only the keyframes added since the last
+  // optimisation and those within this radius (current estimates) of the closures' ends, the rest
+  // held; if an odometry or match edge between that region and the rest is then left with a
+  // chi2 above region_max_boundary_chi2 (the correction wants to spread further), the whole graph
+  // is optimised from there. 0 = always the whole graph. Graphs smaller than region_min_keyframes
+  // are always optimised whole (cheap, and the intermediate estimates the front end and the loop
+  // search build on stay globally consistent: regions alone cost hospital's ATE 0.13 -> 0.17 m).
+  double region_radius_m = 6.0;
+  int region_min_keyframes = 1500;
+  double region_max_boundary_chi2 = 9.0;
   // Keyframes an optimisation moved by less than this (translation + turn x longest drawn beam)
   // keep their cells; the others are redrawn, batched, at the next Map() / FlushGrid().
   double regrid_tolerance_m = 0.05;  // one cell
@@ -121,6 +136,7 @@ struct MapperStats {
   uint32_t loop_closures = 0;
   uint32_t rejected_loop_closures = 0;
   uint32_t optimizations = 0;
+  uint32_t full_optimizations = 0;  // of the whole graph (the others: of a region, see region_radius_m)
   // Front-end matches refused as implausible (front_end_max_correction_*).
   uint32_t implausible_matches = 0;
   // Gaps in the senders' seq: (robot, first missing seq of a gap), ascending.
@@ -182,8 +198,10 @@ class Mapper {
   // Time spent in the last Optimize (s) and the last keyframe's front end (s), for benchmarks.
   double lastOptimizationSeconds() const { return last_optimization_s_; }
   double lastFrontEndSeconds() const { return last_front_end_s_; }
+  const OptimizationSummary& lastOptimization() const { return last_optimization_; }
 
-  // Forces an optimisation now (also done automatically after loop closures).
+  // Forces an optimisation of the whole graph now (also done automatically after loop closures,
+  // then first of the region they affect: see region_radius_m).
   void Optimize();
   // Brings the grid up to date with the optimised poses: every keyframe whose drawn scan would
   // move by at least regrid_tolerance_m (translation plus rotation times its longest drawn beam)
@@ -228,6 +246,9 @@ class Mapper {
   void FrontEnd(int node);
   void LoopClosures(int node);
   void AddLoopEdge(const PendingClosure& closure);
+  // The optimisation after closures: the affected region first, the whole graph if needed.
+  void OptimizeAfterClosures();
+  void FinishOptimization(std::chrono::steady_clock::time_point started);
   Eigen::Matrix3d OdometryInformation(const Pose2D& delta) const;
   Eigen::Matrix3d MatchInformation(const MatchResult& match) const;
   const Pose2D& EstimateOf(int node) const { return graph_.pose(nodes_[node].graph_id); }
@@ -257,8 +278,12 @@ class Mapper {
   uint32_t loop_closures_ = 0;
   uint32_t rejected_loop_closures_ = 0;
   uint32_t optimizations_ = 0;
+  uint32_t full_optimizations_ = 0;
+  std::vector<int> added_since_optimization_;  // nodes
+  std::vector<int> closure_ends_;              // nodes, of the closures since the last optimisation
   uint64_t graph_revision_ = 0;
   double last_optimization_s_ = 0.0;
+  OptimizationSummary last_optimization_;
   double last_front_end_s_ = 0.0;
 };
 

@@ -37,6 +37,13 @@ struct OptimizationSummary {
   int iterations = 0;
   double initial_cost = 0.0;
   double final_cost = 0.0;
+  double build_s = 0.0;   // residual blocks added to the Ceres problem
+  double solve_s = 0.0;   // Ceres Solve (preprocessing, iterations)
+  int free_nodes = 0;     // poses the solve could move
+  // OptimizeRegion: the largest increase of chi2 (whitened squared error) by the solve over the
+  // odometry and match edges between the region and the rest (0 for Optimize): large when the
+  // correction would spread beyond the region.
+  double boundary_chi2_max = 0.0;
   std::string message;
 };
 
@@ -61,6 +68,12 @@ class PoseGraph {
 
   // Optimizes all poses (in place) from their current values.
   OptimizationSummary Optimize();
+  // Optimizes only the poses of `nodes` (ids; fixed nodes stay fixed), holding every other pose at
+  // its current value: the edges and priors with an end in `nodes` enter the problem, the rest is
+  // left out. Cheaper than Optimize() when a loop closure moves only a part of a large graph.
+  OptimizationSummary OptimizeRegion(const std::vector<int>& nodes);
+  // chi2 (whitened squared error) of an edge at the current poses.
+  double EdgeChi2(const PoseGraphEdge& edge) const;
 
   int size() const { return static_cast<int>(poses_.size()); }
   const Pose2D& pose(int node) const { return poses_[static_cast<size_t>(node)]; }
@@ -74,6 +87,9 @@ class PoseGraph {
     Pose2D pose;
     Eigen::Matrix3d information;
   };
+  // in_region null: every pose is free (except fixed ones).
+  OptimizationSummary Solve(const std::vector<bool>* in_region);
+
   const PoseGraphOptions options_;
   std::vector<Pose2D> poses_;
   std::vector<bool> fixed_;

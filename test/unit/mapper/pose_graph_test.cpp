@@ -124,6 +124,71 @@ TEST_F(PoseGraphTest, APriorAnchorsAChainWithoutAFixedNode) {
   EXPECT_THAT(graph.pose(1), testing::IsNearPose(Pose2D{4, 4, 0.1} * Pose2D{1, 0, 0}, 1e-3));
 }
 
+TEST_F(PoseGraphTest, ARegionSolveOfALocalClosureMatchesTheFullSolve) {
+  AddLoopClosures(0.01);
+  for (int i = 0; i < 3; ++i) graph_.Optimize();  // settled beyond the function tolerance
+  // One more node, where truth_[1] is (0.5 m from the start), with a closure to node 1.
+  const Pose2D next_truth = truth_[1];
+  const int last = graph_.size() - 1;
+  const int added = graph_.AddNode(graph_.pose(last) * Between(truth_.back(), next_truth) * Pose2D{0.05, 0.03, 0.02},
+                                   false);
+  PoseGraphEdge odom;
+  odom.from = last;
+  odom.to = added;
+  odom.measurement = Between(truth_.back(), next_truth);
+  odom.information = Information(0.05, 0.03);
+  graph_.AddEdge(odom);
+  PoseGraphEdge closure;
+  closure.from = 1;
+  closure.to = added;
+  closure.measurement = Between(truth_[1], next_truth);
+  closure.information = Information(0.02, 0.01);
+  closure.type = EdgeType::kLoopClosure;
+  graph_.AddEdge(closure);
+  std::vector<int> region{added};
+  for (int n = 0; n < graph_.size(); ++n)
+    if ((graph_.pose(n).translation() - next_truth.translation()).norm() < 3.0) region.push_back(n);
+  const OptimizationSummary s = graph_.OptimizeRegion(region);
+  EXPECT_LT(s.free_nodes, graph_.size() / 2);
+  EXPECT_LT(s.boundary_chi2_max, 1.0);  // nothing outside the region wants to follow
+  EXPECT_THAT(graph_.pose(added), testing::IsNearPose(next_truth, 0.15));
+  std::vector<Pose2D> after_region;
+  for (int n = 0; n < graph_.size(); ++n) after_region.push_back(graph_.pose(n));
+  // The whole graph from the region's solution hardly moves: the new node started 6 cm off, and
+  // about 2 cm of its correction would have spread beyond the region's edge.
+  graph_.Optimize();
+  for (int n = 0; n < graph_.size(); ++n)
+    EXPECT_THAT(graph_.pose(n), testing::IsNearPose(after_region[static_cast<size_t>(n)], 0.03)) << n;
+}
+
+TEST_F(PoseGraphTest, ARegionSolveReportsACorrectionThatWantsToSpread) {
+  // Odometry only, then the closure of the whole first lap, whose end drifted by metres (typed as a
+  // match: a loop closure's robust loss would ignore so large an error).
+  int lap_end = 10;  // the first return to the start
+  while (lap_end < static_cast<int>(truth_.size()) &&
+         (truth_[static_cast<size_t>(lap_end)].translation() - truth_[0].translation()).norm() > 1e-6)
+    ++lap_end;
+  ASSERT_LT(lap_end + 3, static_cast<int>(truth_.size()));
+  PoseGraphEdge closure;
+  closure.from = 0;
+  closure.to = lap_end;
+  closure.measurement = Between(truth_[0], truth_[lap_end]);
+  closure.information = Information(0.02, 0.01);
+  closure.type = EdgeType::kMatch;
+  graph_.AddEdge(closure);
+  std::vector<int> region;
+  for (int n = lap_end - 3; n <= lap_end + 3; ++n) region.push_back(n);
+  const OptimizationSummary local = graph_.OptimizeRegion(region);
+  EXPECT_EQ(local.free_nodes, 7);
+  EXPECT_GT(local.boundary_chi2_max, 9.0);  // the shipped threshold: the whole graph must follow
+  for (int n = 0; n < graph_.size(); ++n)
+    if (n < lap_end - 3 || n > lap_end + 3)
+      EXPECT_THAT(graph_.pose(n), testing::IsNearPose(truth_[0] * odom_[static_cast<size_t>(n)], 1e-12)) << n;
+  const OptimizationSummary full = graph_.Optimize();
+  EXPECT_EQ(full.boundary_chi2_max, 0.0);
+  EXPECT_THAT(graph_.pose(lap_end), testing::IsNearPose(truth_[static_cast<size_t>(lap_end)], 0.1));
+}
+
 }  // namespace
 }  // namespace mapper
 }  // namespace coop_explore
