@@ -28,7 +28,8 @@ contact_release_m: 0.02
 # tf), below the robots' watchdog_timeout_s.
 lockstep_lag_s: 0.05
 # ... and a node that makes no progress for this long [s, wall clock] while the clock waits for it
-# is no longer waited for (a crashed node never hangs the run), until it reports again.
+# is no longer waited for if it does not run any more (a crashed node never hangs the run), until
+# it reports again; one that still runs (answers on its ROS API) is waited for, however slow.
 lockstep_timeout_s: 10.0
 # ... and the clock holds at its start until this many nodes joined (their first report; launch
 # argument `lockstep_participants`, 0 = does not wait: the clock runs free until the first joins),

@@ -54,12 +54,18 @@ std::vector<std::string> ProgressSync::Holding(int64_t t_ns) const {
   return holding;
 }
 
-std::vector<std::string> ProgressSync::DropSilent(int64_t t_ns, double wall_s) {
+std::vector<std::string> ProgressSync::DropSilent(int64_t t_ns, double wall_s, const AliveCheck& alive,
+                                                 std::vector<std::string>* slow) {
   std::vector<std::string> dropped;
   for (const std::string& name : Holding(t_ns)) {
     Participant& p = participants_[name];
     if (!p.holding_since_s) p.holding_since_s = wall_s;
     if (wall_s - *p.holding_since_s >= options_.timeout_s) {
+      if (alive && alive(name)) {
+        p.holding_since_s = wall_s;
+        if (slow) slow->push_back(name);
+        continue;
+      }
       p.active = false;
       p.holding_since_s.reset();
       dropped.push_back(name);

@@ -11,6 +11,8 @@
 
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/callback_queue.h>
+#include <ros/master.h>
+#include <ros/network.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <std_msgs/Bool.h>
@@ -19,6 +21,7 @@
 #include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
 #include "conversions.h"
 #include "coop_explore/SimProgress.h"
@@ -31,6 +34,28 @@
 namespace coop_explore {
 namespace sim {
 namespace {
+
+// Whether the ROS node `name` still runs: the master knows it and it answers on its XML-RPC API
+// (a killed node stays registered with the master, but nobody answers). The API is served by its
+// own thread, so a node busy in a long callback answers too.
+bool NodeRuns(const std::string& name) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = name;
+  if (!ros::master::execute("lookupNode", args, result, payload, false) ||
+      payload.getType() != XmlRpc::XmlRpcValue::TypeString)
+    return false;
+  std::string host;
+  uint32_t port = 0;
+  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return false;
+  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+  XmlRpc::XmlRpcValue request, response;
+  request[0] = ros::this_node::getName();
+  const bool answered = client.execute("getPid", request, response);
+  client.close();
+  return answered && response.getType() == XmlRpc::XmlRpcValue::TypeArray && response.size() > 0 &&
+         response[0].getType() == XmlRpc::XmlRpcValue::TypeInt && static_cast<int>(response[0]) == 1;
+}
 
 // Everything the node reads from its private parameters.
 struct NodeOptions {
@@ -313,10 +338,15 @@ class SimulatorNode {
     PublishClock();  // the nodes' timers due now must fire: they may be what the clock waits for
     const ros::WallTime start = ros::WallTime::now();
     while (!sync_.MayAdvanceTo(next_ns) && ros::ok() && !paused_) {
-      for (const std::string& node : sync_.DropSilent(next_ns, ros::WallTime::now().toSec()))
-        ROS_WARN("simulator: lockstep: %s made no progress for %.1f s (wall) at %.3f s (sim): "
-                 "not waiting for it until it reports again",
+      std::vector<std::string> slow;
+      for (const std::string& node :
+           sync_.DropSilent(next_ns, ros::WallTime::now().toSec(), NodeRuns, &slow))
+        ROS_WARN("simulator: lockstep: %s made no progress for %.1f s (wall) at %.3f s (sim) and "
+                 "does not answer: not waiting for it until it reports again",
                  node.c_str(), sync_.options().timeout_s, sim_->time_s());
+      for (const std::string& node : slow)
+        ROS_WARN("simulator: lockstep: %s made no progress for %.1f s (wall) at %.3f s (sim) but "
+                 "still runs: waiting on", node.c_str(), sync_.options().timeout_s, sim_->time_s());
       queue->callAvailable(ros::WallDuration(0.001));
     }
     waited_s_ += (ros::WallTime::now() - start).toSec();

@@ -40,7 +40,7 @@ class ExplorationTest(unittest.TestCase):
                                              cls.on_collision, callback_args=r))
         cls.subs.append(rospy.Subscriber("/eval/result", String, cls.on_result))
         # Wall-clock budget below the .test time-limit; the evaluator enforces the sim-time one.
-        deadline = time.time() + 150.0
+        deadline = time.time() + float(rospy.get_param("~wall_budget_s", 150.0))
         while time.time() < deadline and not rospy.is_shutdown():
             with cls.lock:
                 done = cls.result is not None and all(

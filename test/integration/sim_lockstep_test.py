@@ -118,6 +118,19 @@ class LockstepTest(unittest.TestCase):
                              "the rejoined participant does not hold the clock")
         # Released for good: a report far ahead.
         dead.publish(SimProgress(node=DEAD, until=rospy.Time.from_sec(1e6)))
+        time.sleep(0.5)
+
+        # 2b. A participant that holds the clock beyond the timeout but still runs (this test
+        # node: the master knows it and it answers on its API) is waited for, not dropped.
+        me = rospy.get_name()
+        alive_until = w.now() + 1.0
+        dead.publish(SimProgress(node=me, until=rospy.Time.from_sec(alive_until)))
+        self.assertGreaterEqual(w.wait_clock(alive_until + lag_s - 0.05, WAIT_S),
+                                alive_until + lag_s - 0.05)
+        time.sleep(1.5 * timeout_s)
+        self.assertLessEqual(w.now(), alive_until + lag_s + 1e-6,
+                             "a slow participant that still runs was dropped")
+        dead.publish(SimProgress(node=me, until=rospy.Time.from_sec(1e6)))
 
         # 3. The run goes on at the slow wanderer's pace, never ahead of anyone by more than the lag.
         self.assertGreaterEqual(w.wait_clock(RUN_TO_S, WAIT_S), RUN_TO_S)

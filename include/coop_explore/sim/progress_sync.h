@@ -2,6 +2,7 @@
 #define COOP_EXPLORE_SIM_PROGRESS_SYNC_H_
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -26,7 +27,8 @@ struct ProgressSyncOptions {
 //   Limit() = min over the active participants of until + lag_s
 // (no limit while nobody is active). A participant joins with its first report. One that holds
 // the clock (until + lag_s < the next step's time) without reporting a larger `until` for
-// timeout_s of wall time is dropped, so a crashed or hung node never stops the simulation; its
+// timeout_s of wall time is dropped (unless it is known to still run: DropSilent), so a crashed
+// node never stops the simulation; its
 // next report brings it back, and from then on it holds the clock again (a rejoining node that
 // is behind makes the clock wait until it caught up). Reports may go backwards (a node that
 // restarted): the latest report counts. Sim times in integer nanoseconds, wall times in seconds.
@@ -50,8 +52,13 @@ class ProgressSync {
   std::vector<std::string> Holding(int64_t t_ns) const;
 
   // Called while the clock waits to reach `t_ns`: drops (and returns) the holders that have
-  // made no progress for timeout_s of wall time since they began to hold it.
-  std::vector<std::string> DropSilent(int64_t t_ns, double wall_s);
+  // made no progress for timeout_s of wall time since they began to hold it, unless
+  // `alive(name)` says the node still runs: a slow node is waited for however long it takes
+  // (dropping it would let the clock run ahead of it); those go to *slow (if given) and their
+  // timeout starts afresh. Without `alive` every silent holder is dropped.
+  using AliveCheck = std::function<bool(const std::string&)>;
+  std::vector<std::string> DropSilent(int64_t t_ns, double wall_s, const AliveCheck& alive = nullptr,
+                                      std::vector<std::string>* slow = nullptr);
 
   // A participant's latest `until`, if it ever reported.
   std::optional<int64_t> Until(const std::string& participant) const;

@@ -72,6 +72,25 @@ TEST_F(ProgressSyncTest, DropsADeadNodeAfterTheTimeoutOnly) {
   EXPECT_THAT(sync_.Holding(next), IsEmpty());
 }
 
+TEST_F(ProgressSyncTest, ASilentHolderThatStillRunsIsWaitedFor) {
+  sync_.Report("slow", 200 * kMs);
+  sync_.Report("dead", 200 * kMs);
+  const int64_t next = 310 * kMs;
+  const auto runs = [](const std::string& name) { return name == "slow"; };
+  std::vector<std::string> slow;
+  EXPECT_THAT(sync_.DropSilent(next, 100.0, runs, &slow), IsEmpty());
+  EXPECT_THAT(sync_.DropSilent(next, 102.0, runs, &slow), ElementsAre("dead"));
+  EXPECT_THAT(slow, ElementsAre("slow"));
+  // The slow one's timeout started afresh: asked again only after another timeout_s.
+  slow.clear();
+  EXPECT_THAT(sync_.DropSilent(next, 103.9, runs, &slow), IsEmpty());
+  EXPECT_THAT(slow, IsEmpty());
+  EXPECT_THAT(sync_.DropSilent(next, 104.0, runs, &slow), IsEmpty());
+  EXPECT_THAT(slow, ElementsAre("slow"));
+  EXPECT_TRUE(sync_.Active("slow"));
+  EXPECT_FALSE(sync_.MayAdvanceTo(next));
+}
+
 TEST_F(ProgressSyncTest, AHolderThatIsNotWaitedForIsNeverDropped) {
   sync_.Report("slow", 200 * kMs);
   // The clock is not trying to pass it: no wait starts however much wall time goes by.
