@@ -21,6 +21,7 @@ matcher_coarse_cells: 4  # [cells] block size of the branch-and-bound translatio
 matcher_max_angular_step_rad: 0.01  # [rad] largest angular search step
 matcher_min_angular_step_rad: 0.002  # [rad] smallest angular search step
 matcher_refine_iterations: 10  # [1] Gauss-Newton iterations after the discrete search
+matcher_point_refine_iterations: 5  # [1] then point-to-line Gauss-Newton on the map's points themselves (finer in heading than the field's cells; 0 = off)
 matcher_refine_huber_m: 0.05  # [m] refinement residuals above this are down-weighted (Huber)
 matcher_degeneracy_min_eigenvalue: 0.06  # [1] a match is degenerate along a direction whose normalised information is below this (corridors); the odometry is kept along it
 matcher_min_inliers: 20  # [points] a match with fewer inlier points (or points on lines) fails

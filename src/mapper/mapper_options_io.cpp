@@ -47,6 +47,7 @@ std::vector<Ref> Table(MapperOptions* o, MapperNodeOptions* n) {
       {"matcher_max_angular_step_rad", &o->matcher.max_angular_step_rad},
       {"matcher_min_angular_step_rad", &o->matcher.min_angular_step_rad},
       {"matcher_refine_iterations", nullptr, &o->matcher.refine_iterations},
+      {"matcher_point_refine_iterations", nullptr, &o->matcher.point_refine_iterations},
       {"matcher_refine_huber_m", &o->matcher.refine_huber_m},
       {"matcher_degeneracy_min_eigenvalue", &o->matcher.degeneracy_min_eigenvalue},
       {"matcher_min_inliers", nullptr, &o->matcher.min_inliers},

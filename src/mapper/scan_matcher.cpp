@@ -20,6 +20,7 @@ std::vector<std::string> ScanMatcherOptions::Validate() const {
   if (!(min_angular_step_rad > 0.0 && max_angular_step_rad >= min_angular_step_rad))
     p.push_back("matcher angular steps must satisfy 0 < min_angular_step_rad <= max_angular_step_rad");
   if (refine_iterations < 0) p.push_back("matcher refine_iterations must be >= 0");
+  if (point_refine_iterations < 0) p.push_back("matcher point_refine_iterations must be >= 0");
   if (!(refine_huber_m > 0.0)) p.push_back("matcher refine_huber_m must be > 0");
   if (!(degeneracy_min_eigenvalue >= 0.0 && degeneracy_min_eigenvalue < 0.5))
     p.push_back("matcher degeneracy_min_eigenvalue must be in [0, 0.5)");
@@ -45,9 +46,13 @@ LikelihoodField::LikelihoodField(const ScanMatcherOptions& options,
   geometry_.height = static_cast<int>(std::ceil((hi.y() + margin_m - geometry_.origin.y()) / res)) + 1;
 
   cv::Mat image(geometry_.height, geometry_.width, CV_8UC1, cv::Scalar(255));
-  for (const auto& p : points) {
-    const Eigen::Vector2i c = geometry_.worldToCell(p);
-    if (geometry_.contains(c.x(), c.y())) image.at<uint8_t>(c.y(), c.x()) = 0;
+  point_index_ = Grid<int>(geometry_, -1);
+  points_ = points;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2i c = geometry_.worldToCell(points[i]);
+    if (!geometry_.contains(c.x(), c.y())) continue;
+    image.at<uint8_t>(c.y(), c.x()) = 0;
+    point_index_.at(c.x(), c.y()) = static_cast<int>(i);
   }
   cv::Mat dist;
   cv::distanceTransform(image, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
@@ -97,7 +102,41 @@ double LikelihoodField::interpolateDistance(const Eigen::Vector2d& p,
   return (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
 }
 
+const Eigen::Vector2d* LikelihoodField::nearestPoint(const Eigen::Vector2d& p, int radius_cells) const {
+  const Eigen::Vector2i c = geometry_.worldToCell(p);
+  const Eigen::Vector2d* best = nullptr;
+  double best_d2 = 1e300;
+  for (int y = c.y() - radius_cells; y <= c.y() + radius_cells; ++y)
+    for (int x = c.x() - radius_cells; x <= c.x() + radius_cells; ++x) {
+      if (!geometry_.contains(x, y)) continue;
+      const int i = point_index_.at(x, y);
+      if (i < 0) continue;
+      const double d2 = (points_[static_cast<size_t>(i)] - p).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = &points_[static_cast<size_t>(i)];
+      }
+    }
+  return best;
+}
+
 namespace {
+
+// The unit normal (base_link) of each point that lies on a line with its two neighbours in beam
+// order (chord shorter than max_chord_m, middle point within 0.3 cells of it); zero otherwise.
+std::vector<Eigen::Vector2d> LineNormals(const std::vector<Eigen::Vector2d>& points, double max_chord_m,
+                                         double resolution_m) {
+  std::vector<Eigen::Vector2d> normals(points.size(), Eigen::Vector2d::Zero());
+  for (size_t i = 1; i + 1 < points.size(); ++i) {
+    const Eigen::Vector2d chord = points[i + 1] - points[i - 1];
+    if (chord.norm() > max_chord_m || chord.norm() < 1e-6) continue;
+    const Eigen::Vector2d dir = chord.normalized();
+    const Eigen::Vector2d n(-dir.y(), dir.x());
+    if (std::abs(n.dot(points[i] - points[i - 1])) > 0.3 * resolution_m) continue;
+    normals[i] = n;
+  }
+  return normals;
+}
 
 struct Candidate {
   float bound;
@@ -191,6 +230,14 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
     result.failure = "too few inliers (" + std::to_string(inliers) + ")";
     return result;
   }
+  const std::vector<Eigen::Vector2d> normals =
+      LineNormals(points, options_.normal_max_chord_m, options_.field_resolution_m);
+  if (options_.point_refine_iterations > 0) {
+    const Pose2D fine = RefineOnPoints(field, points, normals, refined);
+    if (std::abs(fine.x - prior.x) <= window.linear_m + res && std::abs(fine.y - prior.y) <= window.linear_m + res &&
+        std::abs(NormalizeAngle(fine.theta - prior.theta)) <= window.angular_rad + step)
+      refined = fine;
+  }
   // Information from the scan's own line normals (point-to-line), not from the field's gradient:
   // a rasterised wall has gaps between sparse far points, which would fake constraints.
   Eigen::Matrix3d normalized = Eigen::Matrix3d::Zero();
@@ -199,12 +246,8 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
     const double c = std::cos(refined.theta), sn = std::sin(refined.theta);
     const double inlier_d = 2.0 * options_.refine_huber_m;
     for (size_t i = 1; i + 1 < points.size(); ++i) {
-      const Eigen::Vector2d chord = points[i + 1] - points[i - 1];
-      if (chord.norm() > options_.normal_max_chord_m || chord.norm() < 1e-6) continue;
-      // The middle point must lie on the chord (a line, not a corner).
-      const Eigen::Vector2d dir = chord.normalized();
-      const Eigen::Vector2d n_base(-dir.y(), dir.x());
-      if (std::abs(n_base.dot(points[i] - points[i - 1])) > 0.3 * options_.field_resolution_m) continue;
+      const Eigen::Vector2d& n_base = normals[i];
+      if (n_base.isZero()) continue;
       Eigen::Vector2d grad;
       if (field.interpolateDistance(refined * points[i], &grad) > inlier_d) continue;
       const Eigen::Vector2d n(c * n_base.x() - sn * n_base.y(), sn * n_base.x() + c * n_base.y());
@@ -242,6 +285,41 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
   result.inlier_fraction = inliers / n;
   result.success = true;
   return result;
+}
+
+Pose2D ScanMatcher::RefineOnPoints(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points,
+                                   const std::vector<Eigen::Vector2d>& normals, const Pose2D& start) const {
+  const double h = options_.refine_huber_m;
+  const double max_pair_m = 2.0 * options_.field_resolution_m;
+  Pose2D pose = start;
+  for (int it = 0; it < options_.point_refine_iterations; ++it) {
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    int pairs = 0;
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (normals[i].isZero()) continue;
+      const Eigen::Vector2d q = pose * points[i];
+      const Eigen::Vector2d* m = field.nearestPoint(q, 2);
+      if (!m || (q - *m).norm() > max_pair_m) continue;
+      const Eigen::Vector2d n(c * normals[i].x() - s * normals[i].y(), s * normals[i].x() + c * normals[i].y());
+      const Eigen::Vector2d& p = points[i];
+      const Eigen::Vector2d dq_dtheta(-s * p.x() - c * p.y(), c * p.x() - s * p.y());
+      const Eigen::Vector3d J(n.x(), n.y(), n.dot(dq_dtheta));
+      const double r = n.dot(q - *m);
+      const double weight = std::abs(r) <= h ? 1.0 : h / std::abs(r);
+      H += weight * J * J.transpose();
+      b += weight * J * r;
+      ++pairs;
+    }
+    if (pairs < options_.min_inliers) break;
+    H.diagonal() += Eigen::Vector3d::Constant(1e-6);
+    const Eigen::Vector3d delta = -H.ldlt().solve(b);
+    if (!delta.allFinite()) break;
+    pose = {pose.x + delta.x(), pose.y + delta.y(), NormalizeAngle(pose.theta + delta.z())};
+    if (delta.head<2>().norm() < 1e-5 && std::abs(delta.z()) < 1e-6) break;
+  }
+  return pose;
 }
 
 Pose2D ScanMatcher::Refine(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points,

@@ -351,12 +351,46 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
     robots += buf;
   }
   robots += "]";
+  // The same estimates after the rigid motion that fits them best to the truth (2D Umeyama): what
+  // is left is the map's inner distortion; the difference to ate_rmse is a rotation / shift of
+  // the whole map.
+  double aligned_rmse = 0.0, all_rmse = 0.0;
+  {
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;  // estimate, truth
+    for (int i = 0; i < n; ++i)
+      for (const auto& [seq, truth] : runs[i].keyframe_truth)
+        if (const auto est = m0.KeyframePose(i, seq)) pairs.push_back({est->translation(), truth.translation()});
+    if (!pairs.empty()) {
+      Eigen::Vector2d me = Eigen::Vector2d::Zero(), mt = Eigen::Vector2d::Zero();
+      for (const auto& [e, t] : pairs) {
+        me += e;
+        mt += t;
+      }
+      me /= pairs.size();
+      mt /= pairs.size();
+      double sxx = 0.0, sxy = 0.0;  // rotation angle from the cross-covariance
+      for (const auto& [e, t] : pairs) {
+        const Eigen::Vector2d a = e - me, b = t - mt;
+        sxx += a.dot(b);
+        sxy += a.x() * b.y() - a.y() * b.x();
+      }
+      const Pose2D fit = Pose2D{mt.x(), mt.y(), std::atan2(sxy, sxx)} * Pose2D{-me.x(), -me.y(), 0.0};
+      double se = 0.0, se_all = 0.0;
+      for (const auto& [e, t] : pairs) {
+        se += (fit * e - t).squaredNorm();
+        se_all += (e - t).squaredNorm();
+      }
+      aligned_rmse = std::sqrt(se / pairs.size());
+      all_rmse = std::sqrt(se_all / pairs.size());
+    }
+  }
   const auto st = m0.Stats();
   std::snprintf(buf, sizeof buf,
-                "{\"world\": \"%s\", \"robots\": %s, \"ate_rmse_worst_m\": %.4f, \"map_accuracy\": %.5f, "
+                "{\"world\": \"%s\", \"robots\": %s, \"ate_rmse_worst_m\": %.4f, \"ate_rmse_all_m\": %.4f, \"ate_rmse_all_aligned_m\": %.4f, "
+                "\"map_accuracy\": %.5f, "
                 "\"map_known_cells\": %ld, \"total_keyframes\": %u, \"loop_closures\": %u, "
                 "\"optimizations\": %u, \"refused_scans\": %ld, ",
-                world_name.c_str(), robots.c_str(), worst_rmse, accuracy, known, st.total_keyframes,
+                world_name.c_str(), robots.c_str(), worst_rmse, all_rmse, aligned_rmse, accuracy, known, st.total_keyframes,
                 st.loop_closures, st.optimizations, refused_scans);
   std::string out = buf;
   std::snprintf(buf, sizeof buf,

@@ -26,6 +26,10 @@ struct ScanMatcherOptions {
   double min_angular_step_rad = 0.002;
   // Gauss-Newton refinement on the interpolated distance field after the discrete search.
   int refine_iterations = 10;
+  // Then point-to-line refinement on the map's points themselves (not rasterised: finer in
+  // heading, which the field's cells limit to about a cell over the longest range): each scan
+  // point on a line against its nearest map point within 2 cells, along the scan's normal.
+  int point_refine_iterations = 5;
   // Residuals above this (m) are down-weighted (Huber).
   double refine_huber_m = 0.05;
   // A match is degenerate along a direction whose normalised translational information (the
@@ -66,6 +70,9 @@ class LikelihoodField {
   // Bilinear interpolation of the distance at a world point, with its gradient; returns the max
   // distance (and zero gradient) outside the field.
   double interpolateDistance(const Eigen::Vector2d& p, Eigen::Vector2d* gradient) const;
+  // The map point nearest to `p` among those rasterised within `radius_cells` cells of p's cell
+  // (one point is kept per cell), or null.
+  const Eigen::Vector2d* nearestPoint(const Eigen::Vector2d& p, int radius_cells) const;
 
  private:
   GridGeometry geometry_;
@@ -73,6 +80,8 @@ class LikelihoodField {
   Grid<float> distance_;
   Grid<float> score_;
   Grid<float> coarse_;
+  std::vector<Eigen::Vector2d> points_;
+  Grid<int> point_index_;  // a point rasterised into the cell, -1 none
 };
 
 struct MatchResult {
@@ -105,6 +114,8 @@ class ScanMatcher {
   const ScanMatcherOptions& options() const { return options_; }
 
  private:
+  Pose2D RefineOnPoints(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points,
+                        const std::vector<Eigen::Vector2d>& normals, const Pose2D& start) const;
   Pose2D Refine(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points,
                 const Pose2D& start, int iterations, Eigen::Matrix3d* information,
                 int* inliers) const;
