@@ -1,5 +1,6 @@
 #include "coop_explore/mapper/scan_matcher.h"
 
+#include <iostream>
 #include <random>
 
 #include <gmock/gmock.h>
@@ -52,6 +53,32 @@ TEST_F(ScanMatcherTest, RecoversLargerOffsetsInTheLoopClosureWindow) {
   const MatchResult m = MatchWithError(testing::Loop(), {9.0, 1.6, 2.8}, truth, error, {1.0, 0.35});
   ASSERT_TRUE(m.success) << m.failure;
   EXPECT_THAT(m.pose, IsNearPose(truth, 0.03));
+}
+
+TEST_F(ScanMatcherTest, PointRefinementMakesTheHeadingFinerThanTheFieldsCells) {
+  // Several places in the room: the error of the match's heading and position, with and without
+  // the point-to-line stage.
+  const std::vector<std::pair<Pose2D, Pose2D>> cases{  // reference, truth
+      {{3.2, 3.0, 0.1}, {4.0, 3.5, 0.4}},
+      {{5.0, 2.0, 1.0}, {5.8, 2.4, 1.3}},
+      {{1.5, 4.0, -0.5}, {2.4, 3.6, -0.2}},
+      {{8.0, 4.0, 2.5}, {7.2, 4.5, 2.9}}};
+  double fine_theta = 0.0, fine_xy = 0.0, coarse_theta = 0.0;
+  for (const auto& [reference, truth] : cases) {
+    options_.matcher.point_refine_iterations = 5;
+    const MatchResult fine = MatchWithError(testing::Room(), reference, truth, {0.1, -0.08, 0.05}, {0.3, 0.2});
+    options_.matcher.point_refine_iterations = 0;
+    const MatchResult coarse = MatchWithError(testing::Room(), reference, truth, {0.1, -0.08, 0.05}, {0.3, 0.2});
+    ASSERT_TRUE(fine.success && coarse.success);
+    fine_theta = std::max(fine_theta, std::abs(NormalizeAngle(fine.pose.theta - truth.theta)));
+    fine_xy = std::max(fine_xy, (fine.pose.translation() - truth.translation()).norm());
+    coarse_theta = std::max(coarse_theta, std::abs(NormalizeAngle(coarse.pose.theta - truth.theta)));
+  }
+  EXPECT_LT(fine_theta, 0.0015);  // 1 cm range noise
+  EXPECT_LT(fine_theta, 0.5 * coarse_theta);
+  EXPECT_LT(fine_xy, 0.01);
+  std::cout << "worst heading error " << fine_theta << " rad (field only " << coarse_theta << "), worst offset "
+            << fine_xy << " m\n";
 }
 
 TEST_F(ScanMatcherTest, ReportsDegeneracyInACorridorAndKeepsThePriorAlongIt) {
