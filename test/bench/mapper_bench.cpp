@@ -355,6 +355,7 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   // is left is the map's inner distortion; the difference to ate_rmse is a rotation / shift of
   // the whole map.
   double aligned_rmse = 0.0, all_rmse = 0.0;
+  Pose2D fit;
   {
     std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;  // estimate, truth
     for (int i = 0; i < n; ++i)
@@ -374,7 +375,7 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
         sxx += a.dot(b);
         sxy += a.x() * b.y() - a.y() * b.x();
       }
-      const Pose2D fit = Pose2D{mt.x(), mt.y(), std::atan2(sxy, sxx)} * Pose2D{-me.x(), -me.y(), 0.0};
+      fit = Pose2D{mt.x(), mt.y(), std::atan2(sxy, sxx)} * Pose2D{-me.x(), -me.y(), 0.0};
       double se = 0.0, se_all = 0.0;
       for (const auto& [e, t] : pairs) {
         se += (fit * e - t).squaredNorm();
@@ -387,10 +388,11 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   const auto st = m0.Stats();
   std::snprintf(buf, sizeof buf,
                 "{\"world\": \"%s\", \"robots\": %s, \"ate_rmse_worst_m\": %.4f, \"ate_rmse_all_m\": %.4f, \"ate_rmse_all_aligned_m\": %.4f, "
+                "\"rigid_fit\": {\"x_m\": %.4f, \"y_m\": %.4f, \"theta_rad\": %.5f}, "
                 "\"map_accuracy\": %.5f, "
                 "\"map_known_cells\": %ld, \"total_keyframes\": %u, \"loop_closures\": %u, "
                 "\"optimizations\": %u, \"refused_scans\": %ld, ",
-                world_name.c_str(), robots.c_str(), worst_rmse, all_rmse, aligned_rmse, accuracy, known, st.total_keyframes,
+                world_name.c_str(), robots.c_str(), worst_rmse, all_rmse, aligned_rmse, fit.x, fit.y, fit.theta, accuracy, known, st.total_keyframes,
                 st.loop_closures, st.optimizations, refused_scans);
   std::string out = buf;
   std::snprintf(buf, sizeof buf,

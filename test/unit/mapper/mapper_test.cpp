@@ -226,6 +226,30 @@ TEST_F(MapperTest, MergesTwoRobotsStreamsWithDuplicatesReorderingAndGaps) {
   }
 }
 
+TEST_F(MapperTest, ATeamKeyframeFarFromItsOdometryPredictionStartsThere) {
+  Mapper a(options_, 0, starts_), b(options_, 1, starts_);
+  const Drive db = Run(&b, 1, Route1(), 22);
+  // b's estimates reach a 2 m off from seq 1 on (a sender that has not caught up): a places them
+  // by the odometry from its own estimate of the previous keyframe instead, and matches them there.
+  for (Keyframe kf : db.keyframes) {
+    if (kf.seq > 0) kf.slam_pose = kf.slam_pose * Pose2D{2.0, 0.0, 0.0};
+    ASSERT_EQ(a.AddTeamKeyframe(kf).outcome, KeyframeOutcome::kAdded);
+  }
+  a.Optimize();
+  EXPECT_LT(Rmse(a, 1, db), 0.10);
+  // Taking every sender's estimate as it comes leaves them off.
+  MapperOptions trusting = options_;
+  trusting.team_prior_max_disagreement_m = 1e9;
+  trusting.team_prior_max_disagreement_rad = 1e9;
+  Mapper c(trusting, 0, starts_);
+  for (Keyframe kf : db.keyframes) {
+    if (kf.seq > 0) kf.slam_pose = kf.slam_pose * Pose2D{2.0, 0.0, 0.0};
+    c.AddTeamKeyframe(kf);
+  }
+  c.Optimize();
+  EXPECT_GT(Rmse(c, 1, db), 0.5);
+}
+
 TEST_F(MapperTest, RefusesBadKeyframesWithoutLosingAcceptedOnes) {
   Mapper a(options_, 0, starts_), b(options_, 1, starts_);
   const Drive db = Run(&b, 1, {{1.5, 3.0}, {1.5, 8.0}}, 5);
