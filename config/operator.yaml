@@ -29,7 +29,7 @@ table_resolution_m: 0.02              # lookup cell side (its half-diagonal is a
 sample_step_m: 0.01                   # sweep sampling (half of it is added to the footprint)
 safety_margin_m: 0.02                 # clearance kept to every obstacle cell
 selection_margin_m: 0.03              # extra clearance needed to switch to another arc (hysteresis)
-moving_obstacle_margin_m: 0.15        # extra clearance to moving cells (other robots, people)
+moving_obstacle_margin_m: 0.25        # extra clearance to moving cells (other robots, people); 0.15 let two robots meeting head-on touch in 2 of 10 runs
 
 # Speed selection.
 control_period_s: 0.1                 # time between steps (the scan period)

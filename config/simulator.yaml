@@ -25,12 +25,15 @@ contact_release_m: 0.02
 # Lockstep (launch argument `lockstep`, on by default with speed 0): the clock never runs more
 # than lockstep_lag_s [s, sim] past the slowest node's progress on /sim/progress (the operators,
 # mappers and navigators report it). At least the odometry period (a scan waits that long for its
-# tf), below the robots' watchdog_timeout_s.
-lockstep_lag_s: 0.05
+# tf), better two (tf2's message filter may notice a transform only with the next tf message: with
+# one, operators stalled the clock now and then), below the robots' watchdog_timeout_s.
+lockstep_lag_s: 0.1
 # ... and a node that makes no progress for this long [s, wall clock] while the clock waits for it
 # is no longer waited for if it does not run any more (a crashed node never hangs the run), until
-# it reports again; one that still runs (answers on its ROS API) is waited for, however slow.
-lockstep_timeout_s: 10.0
+# it reports again; one that still runs (answers on its ROS API) is waited for up to
+# lockstep_live_timeout_s [s, wall clock] (a deadlock does not hang the run for ever).
+lockstep_timeout_s: 3.0
+lockstep_live_timeout_s: 10.0
 # ... and the clock holds at its start until this many nodes joined (their first report; launch
 # argument `lockstep_participants`, 0 = does not wait: the clock runs free until the first joins),
 # for at most lockstep_join_timeout_s [s, wall clock].

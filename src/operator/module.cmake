@@ -20,6 +20,8 @@ coop_add_bench(operator SOURCES test/bench/operator_bench.cpp LIBS coop_operator
 
 if(TARGET simulator)
   coop_add_rostest(test/integration/operator_wall.test DEPENDENCIES operator simulator)
+  # The simulator's lockstep with a real operator and the wanderer.
+  coop_add_rostest(test/integration/sim_lockstep.test DEPENDENCIES simulator wander operator)
   # Two robots head-on: the operators keep the moving-obstacle margin and pass on the right.
   coop_add_rostest(test/integration/operator_head_on.test DEPENDENCIES operator simulator)
 endif()

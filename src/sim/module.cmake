@@ -17,7 +17,7 @@ coop_add_unit_test(test_sim
   LIBS coop_sim opencv_imgcodecs opencv_core)
 
 coop_add_rostest(test/integration/simulator.test DEPENDENCIES simulator)
-coop_add_rostest(test/integration/sim_lockstep.test DEPENDENCIES simulator wander operator)
+# sim_lockstep.test (the lockstep with a real operator) registers in src/operator/module.cmake.
 
 coop_add_bench(sim SOURCES test/bench/sim_bench.cpp LIBS coop_sim)
 

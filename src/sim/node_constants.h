@@ -27,10 +27,10 @@ constexpr char kStepService[] = "/sim/step";
 constexpr char kWorldFrame[] = "world";
 
 // Every private parameter the simulator node reads (anything else is reported as unknown).
-constexpr std::array<const char*, 21> kSimulatorParams = {
+constexpr std::array<const char*, 22> kSimulatorParams = {
     "world", "worlds_dir", "starts", "robots", "speed", "seed", "robot_model",
     "watchdog_timeout_s", "laser_range_noise_std_m", "odometry_noise_scale", "start_paused",
-    "lockstep", "lockstep_lag_s", "lockstep_timeout_s", "lockstep_participants",
+    "lockstep", "lockstep_lag_s", "lockstep_timeout_s", "lockstep_live_timeout_s", "lockstep_participants",
     "lockstep_join_timeout_s", "clock_period_s", "step_s",
     "odom_rate_hz", "collision_substep_cells", "contact_release_m"};
 

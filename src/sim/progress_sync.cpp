@@ -11,6 +11,8 @@ std::vector<std::string> ProgressSyncOptions::Validate() const {
   if (!(std::isfinite(lag_s) && lag_s >= 0.0)) problems.push_back("lockstep lag_s must be >= 0");
   if (!(std::isfinite(timeout_s) && timeout_s > 0.0))
     problems.push_back("lockstep timeout_s must be > 0");
+  if (!(std::isfinite(live_timeout_s) && live_timeout_s >= timeout_s))
+    problems.push_back("lockstep live_timeout_s must be >= timeout_s");
   return problems;
 }
 
@@ -59,10 +61,13 @@ std::vector<std::string> ProgressSync::DropSilent(int64_t t_ns, double wall_s, c
   std::vector<std::string> dropped;
   for (const std::string& name : Holding(t_ns)) {
     Participant& p = participants_[name];
-    if (!p.holding_since_s) p.holding_since_s = wall_s;
-    if (wall_s - *p.holding_since_s >= options_.timeout_s) {
-      if (alive && alive(name)) {
-        p.holding_since_s = wall_s;
+    if (!p.holding_since_s) {
+      p.holding_since_s = wall_s;
+      p.next_check_s = wall_s + options_.timeout_s;
+    }
+    if (wall_s >= p.next_check_s) {
+      if (alive && wall_s - *p.holding_since_s < options_.live_timeout_s && alive(name)) {
+        p.next_check_s = wall_s + options_.timeout_s;
         if (slow) slow->push_back(name);
         continue;
       }

@@ -128,6 +128,7 @@ NodeOptions ReadOptions(const ros::NodeHandle& pnh) {
   pnh.param("lockstep", o.lockstep, o.lockstep);
   pnh.param("lockstep_lag_s", o.sync.lag_s, o.sync.lag_s);
   pnh.param("lockstep_timeout_s", o.sync.timeout_s, o.sync.timeout_s);
+  pnh.param("lockstep_live_timeout_s", o.sync.live_timeout_s, o.sync.live_timeout_s);
   pnh.param("lockstep_participants", o.lockstep_participants, o.lockstep_participants);
   pnh.param("lockstep_join_timeout_s", o.lockstep_join_timeout_s, o.lockstep_join_timeout_s);
   pnh.param("clock_period_s", o.clock_period_s, o.clock_period_s);
@@ -342,7 +343,8 @@ class SimulatorNode {
       for (const std::string& node :
            sync_.DropSilent(next_ns, ros::WallTime::now().toSec(), NodeRuns, &slow))
         ROS_WARN("simulator: lockstep: %s made no progress for %.1f s (wall) at %.3f s (sim) and "
-                 "does not answer: not waiting for it until it reports again",
+                 "does not answer (or not for lockstep_live_timeout_s): not waiting for it until "
+                 "it reports again",
                  node.c_str(), sync_.options().timeout_s, sim_->time_s());
       for (const std::string& node : slow)
         ROS_WARN("simulator: lockstep: %s made no progress for %.1f s (wall) at %.3f s (sim) but "

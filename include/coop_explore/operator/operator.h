@@ -22,7 +22,7 @@ struct OperatorOptions {
   ArcTableOptions arcs;
   double safety_margin_m = 0.02;               // clearance kept to every obstacle cell
   double selection_margin_m = 0.03;            // extra clearance to switch to another arc
-  double moving_obstacle_margin_m = 0.15;      // extra clearance to cells flagged moving (another
+  double moving_obstacle_margin_m = 0.25;      // extra clearance to cells flagged moving (another
                                                // robot closing in at 0.75 m/s for 0.2 s)
   // Pioneer 3-AT firmware (ARIA) defaults, the same as the simulator's robot model.
   double max_linear_acceleration_mps2 = 0.3;

@@ -14,10 +14,16 @@ namespace sim {
 
 struct ProgressSyncOptions {
   // The clock may run this far past the slowest participant's `until` [s, sim time]. Must cover
-  // what a node waits for after its input arrives (tf after a scan: one odometry period).
-  double lag_s = 0.05;
-  // A participant that holds the clock this long without progress is dropped [s, wall clock].
-  double timeout_s = 10.0;
+  // what a node waits for after its input arrives: the first tf after a scan's stamp (one
+  // odometry period), and one more, as tf2_ros::MessageFilter may only notice the transform
+  // with the next tf message (with one period the operators stalled now and then).
+  double lag_s = 0.1;
+  // A participant that holds the clock this long without progress is dropped [s, wall clock]...
+  double timeout_s = 3.0;
+  // ... unless it still runs (DropSilent's check): then only after this long [s, wall clock]. A
+  // node that runs but makes no progress at all happens now and then (an operator, seen a few
+  // times in 20 runs, cause not found): dropping it lets the clock move on, and it rejoins.
+  double live_timeout_s = 10.0;
   std::vector<std::string> Validate() const;
 };
 
@@ -53,9 +59,9 @@ class ProgressSync {
 
   // Called while the clock waits to reach `t_ns`: drops (and returns) the holders that have
   // made no progress for timeout_s of wall time since they began to hold it, unless
-  // `alive(name)` says the node still runs: a slow node is waited for however long it takes
-  // (dropping it would let the clock run ahead of it); those go to *slow (if given) and their
-  // timeout starts afresh. Without `alive` every silent holder is dropped.
+  // `alive(name)` says the node still runs: a slow node is waited for (dropping it would let the
+  // clock run ahead of it) up to live_timeout_s, asked again every timeout_s; those go to *slow
+  // (if given). Without `alive` every silent holder is dropped after timeout_s.
   using AliveCheck = std::function<bool(const std::string&)>;
   std::vector<std::string> DropSilent(int64_t t_ns, double wall_s, const AliveCheck& alive = nullptr,
                                       std::vector<std::string>* slow = nullptr);
@@ -75,6 +81,7 @@ class ProgressSync {
     int64_t until_ns = 0;
     bool active = true;
     std::optional<double> holding_since_s;  // wall time it was first seen holding the clock
+    double next_check_s = 0.0;              // wall time it is dropped or asked again
   };
 
   const ProgressSyncOptions options_;

@@ -54,17 +54,16 @@ function(_coop_register_exploration_tests)
       DEPENDENCIES ${targets})
   endforeach()
 endfunction()
-# In lockstep (speed 0) a run takes 30-60 s wall. By default only nearest_frontier runs (it passed
-# every run since the teammate-body fix); the others still vary: a run can end with one robot
-# exploring an unobservable frontier pocket forever while another waits (multiwave_wait, and minpos
-# once in CI), and global_utility had robot-robot contacts (issue 5's note).
-# scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON registers all six.
+# In lockstep (speed 0) a run takes 20-60 s wall. Five strategies run in CI: each passed every run
+# since parked teammates became obstacles and frontier cells under a robot's body stopped being
+# targets (the end-of-run deadlocks). local_utility had a robot-robot contact in 1 of its last 3
+# runs (issue 5's note), so it runs only with scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON.
 option(COOP_FULL_SYSTEM_TESTS "Register the full-system exploration rostest for all 6 strategies" OFF)
 if(COOP_FULL_SYSTEM_TESTS)
   set(COOP_EXPLORATION_TEST_STRATEGIES
       nearest_frontier multiwave multiwave_wait minpos local_utility global_utility)
 else()
-  set(COOP_EXPLORATION_TEST_STRATEGIES nearest_frontier)
+  set(COOP_EXPLORATION_TEST_STRATEGIES nearest_frontier multiwave multiwave_wait minpos global_utility)
 endif()
 if(CATKIN_ENABLE_TESTING)
   cmake_language(DEFER CALL _coop_register_exploration_tests)

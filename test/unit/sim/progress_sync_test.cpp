@@ -91,6 +91,27 @@ TEST_F(ProgressSyncTest, ASilentHolderThatStillRunsIsWaitedFor) {
   EXPECT_FALSE(sync_.MayAdvanceTo(next));
 }
 
+// A node that runs but makes no progress at all (a deadlock) does not hang the run for ever.
+TEST(ProgressSync, ALiveHolderIsDroppedAfterTheLiveTimeout) {
+  ProgressSyncOptions o;
+  o.lag_s = 0.1;
+  o.timeout_s = 2.0;
+  o.live_timeout_s = 5.0;
+  ProgressSync sync(o);
+  sync.Report("stuck", 200 * kMs);
+  const auto runs = [](const std::string&) { return true; };
+  std::vector<std::string> slow;
+  EXPECT_THAT(sync.DropSilent(310 * kMs, 100.0, runs, &slow), IsEmpty());
+  EXPECT_THAT(sync.DropSilent(310 * kMs, 102.0, runs, &slow), IsEmpty());
+  EXPECT_THAT(sync.DropSilent(310 * kMs, 104.0, runs, &slow), IsEmpty());
+  EXPECT_THAT(slow, ElementsAre("stuck", "stuck"));
+  EXPECT_THAT(sync.DropSilent(310 * kMs, 106.0, runs, &slow), ElementsAre("stuck"));
+  EXPECT_FALSE(sync.Active("stuck"));
+  // Progress before that restarts both clocks.
+  sync.Report("stuck", 250 * kMs);
+  EXPECT_TRUE(sync.Active("stuck"));
+}
+
 TEST_F(ProgressSyncTest, AHolderThatIsNotWaitedForIsNeverDropped) {
   sync_.Report("slow", 200 * kMs);
   // The clock is not trying to pass it: no wait starts however much wall time goes by.
