@@ -1,16 +1,15 @@
 // The operator node (one per robot, namespace robot_<id>): local obstacle avoidance between the
 // navigator's `cmd` and the base's `cmd_vel`. Thin adapter around op::Operator.
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
-#include <message_filters/subscriber.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Bool.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -26,6 +25,9 @@ namespace op {
 namespace {
 
 constexpr double kWarnPeriodS = 5.0;
+// Scans waiting for their tf: at most this many, retried this often (wall clock).
+constexpr size_t kPendingScans = 5;
+constexpr double kPendingRetryS = 0.005;
 
 struct Frames {
   std::string odom;
@@ -40,9 +42,7 @@ class OperatorNode {
         params_(params),
         frames_(frames),
         core_(std::move(core)),
-        listener_(buffer_),
-        scan_sub_(nh_, topics::kScan, 5, ros::TransportHints().tcpNoDelay()),
-        scan_filter_(scan_sub_, buffer_, frames.odom, 5, nh_) {
+        listener_(buffer_) {
     cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>(topics::kCmdVel, 1);
     stuck_pub_ = nh_.advertise<std_msgs::Bool>(topics::kStuck, 1, /*latch=*/true);
     if (params_.node.publish_markers)
@@ -50,12 +50,10 @@ class OperatorNode {
     // No Nagle delay (up to 40 ms wall per small message, sim time in lockstep).
     cmd_sub_ = nh_.subscribe(topics::kCommand, 5, &OperatorNode::OnCommand, this,
                              ros::TransportHints().tcpNoDelay());
-    scan_filter_.registerCallback(&OperatorNode::OnScan, this);
-    // Lockstep (simulation): a scan the tf filter drops is dealt with, too.
-    scan_filter_.registerFailureCallback(
-        [this](const sensor_msgs::LaserScan::ConstPtr& msg, tf2_ros::FilterFailureReason) {
-          progress_.Done("scan", SimProgressReporter::NextScan(*msg));
-        });
+    scan_sub_ = nh_.subscribe(topics::kScan, 5, &OperatorNode::OnScanMessage, this,
+                              ros::TransportHints().tcpNoDelay());
+    pending_timer_ = nh_.createWallTimer(ros::WallDuration(kPendingRetryS),
+                                         [this](const ros::WallTimerEvent&) { ProcessPending(); });
     watchdog_ = nh_.createTimer(ros::Duration(0.5 * params_.node.scan_timeout_s),
                                 &OperatorNode::OnWatchdog, this);
     PublishStuck(false);
@@ -72,6 +70,50 @@ class OperatorNode {
     desired_ = *desired;
     last_command_time_ = ros::Time::now();
     have_command_ = true;
+  }
+
+  // Scans wait in pending_ until their tf (odom -> laser and odom -> base at the stamp) is in.
+  // Not tf2_ros::MessageFilter: it registers its tf request before it queues the scan, so a
+  // transform arriving in between goes unnoticed and the scan waits until the queue overflows;
+  // in the simulator's lockstep that never comes (the operators stalled the clock now and then).
+  void OnScanMessage(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    pending_.push_back(msg);
+    while (pending_.size() > kPendingScans) {
+      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a scan, no tf for it at %.3f s",
+                        pending_.front()->header.stamp.toSec());
+      DropPending();
+    }
+    ProcessPending();
+  }
+
+  bool Transformable(const sensor_msgs::LaserScan& scan) const {
+    return buffer_.canTransform(frames_.odom, scan.header.frame_id, scan.header.stamp) &&
+           buffer_.canTransform(frames_.odom, frames_.base, scan.header.stamp);
+  }
+
+  // Handles the pending scans in order; one that waits while a newer one is transformable gets
+  // no tf any more (too old for the buffer, a wrong frame): dropped.
+  void ProcessPending() {
+    while (!pending_.empty()) {
+      const sensor_msgs::LaserScan::ConstPtr msg = pending_.front();
+      if (Transformable(*msg)) {
+        pending_.pop_front();
+        OnScan(msg);
+        continue;
+      }
+      bool newer_ready = false;
+      for (size_t i = 1; i < pending_.size() && !newer_ready; ++i) newer_ready = Transformable(*pending_[i]);
+      if (!newer_ready) return;
+      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a scan at %.3f s, no tf for it",
+                        msg->header.stamp.toSec());
+      DropPending();
+    }
+  }
+
+  // Drops the oldest pending scan; in lockstep its work counts as done.
+  void DropPending() {
+    progress_.Done("scan", SimProgressReporter::NextScan(*pending_.front()));
+    pending_.pop_front();
   }
 
   void OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
@@ -159,10 +201,10 @@ class OperatorNode {
   std::unique_ptr<Operator> core_;
   tf2_ros::Buffer buffer_;
   tf2_ros::TransformListener listener_;
-  message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
-  tf2_ros::MessageFilter<sensor_msgs::LaserScan> scan_filter_;
+  ros::Subscriber scan_sub_, cmd_sub_;
+  std::deque<sensor_msgs::LaserScan::ConstPtr> pending_;
+  ros::WallTimer pending_timer_;
   ros::Publisher cmd_vel_pub_, stuck_pub_, marker_pub_;
-  ros::Subscriber cmd_sub_;
   ros::Timer watchdog_;
   SimProgressReporter progress_;
 
