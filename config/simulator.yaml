@@ -25,8 +25,7 @@ contact_release_m: 0.02
 # Lockstep (launch argument `lockstep`, on by default with speed 0): the clock never runs more
 # than lockstep_lag_s [s, sim] past the slowest node's progress on /sim/progress (the operators,
 # mappers and navigators report it). At least the odometry period (a scan waits that long for its
-# tf), better two (tf2's message filter may notice a transform only with the next tf message: with
-# one, operators stalled the clock now and then), below the robots' watchdog_timeout_s.
+# tf), better two (room for a tf that arrives late), below the robots' watchdog_timeout_s.
 lockstep_lag_s: 0.1
 # ... and a node that makes no progress for this long [s, wall clock] while the clock waits for it
 # is no longer waited for if it does not run any more (a crashed node never hangs the run), until

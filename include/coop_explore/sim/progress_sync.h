@@ -15,14 +15,13 @@ namespace sim {
 struct ProgressSyncOptions {
   // The clock may run this far past the slowest participant's `until` [s, sim time]. Must cover
   // what a node waits for after its input arrives: the first tf after a scan's stamp (one
-  // odometry period), and one more, as tf2_ros::MessageFilter may only notice the transform
-  // with the next tf message (with one period the operators stalled now and then).
+  // odometry period); two leave room for a tf that arrives late.
   double lag_s = 0.1;
   // A participant that holds the clock this long without progress is dropped [s, wall clock]...
   double timeout_s = 3.0;
-  // ... unless it still runs (DropSilent's check): then only after this long [s, wall clock]. A
-  // node that runs but makes no progress at all happens now and then (an operator, seen a few
-  // times in 20 runs, cause not found): dropping it lets the clock move on, and it rejoins.
+  // ... unless it still runs (DropSilent's check): then only after this long [s, wall clock]: a
+  // node that runs but makes no progress at all (a deadlock with the clock, as the operators had
+  // with tf2_ros::MessageFilter) does not hang the run; it rejoins with its next report.
   double live_timeout_s = 10.0;
   std::vector<std::string> Validate() const;
 };
