@@ -206,21 +206,23 @@ class NavigatorNode {
   // when planning, yielded to); `right_of_way_only`: only those this robot gives way to (lower
   // ids).
   std::vector<Eigen::Vector2d> OtherRobots(double now_s, bool right_of_way_only = false) const {
-    std::vector<Eigen::Vector2d> robots;
-    for (const auto& entry : team_)
-      if (std::abs(now_s - entry.second.stamp_s) <= options_.team_state_timeout_s &&
-          !Parked(entry.second) && (!right_of_way_only || entry.first < config_.robot_id))
-        robots.push_back(entry.second.pose.translation());
-    return robots;
+    return TeammatePositions(now_s, [&](int id, const TeamMemberState& s) {
+      return !Parked(s) && (!right_of_way_only || id < config_.robot_id);
+    });
   }
 
   // Positions of the parked teammates (a parked robot keeps publishing its state).
   std::vector<Eigen::Vector2d> ParkedTeammates(double now_s) const {
+    return TeammatePositions(now_s, [](int, const TeamMemberState& s) { return Parked(s); });
+  }
+
+  // Positions of the teammates heard from within team_state_timeout_s that `keep(id, state)`.
+  template <typename Keep>
+  std::vector<Eigen::Vector2d> TeammatePositions(double now_s, Keep keep) const {
     std::vector<Eigen::Vector2d> robots;
-    for (const auto& entry : team_)
-      if (std::abs(now_s - entry.second.stamp_s) <= options_.team_state_timeout_s &&
-          Parked(entry.second))
-        robots.push_back(entry.second.pose.translation());
+    for (const auto& [id, state] : team_)
+      if (std::abs(now_s - state.stamp_s) <= options_.team_state_timeout_s && keep(id, state))
+        robots.push_back(state.pose.translation());
     return robots;
   }
 

@@ -78,11 +78,7 @@ class OperatorNode {
   // in the simulator's lockstep that never comes (the operators stalled the clock now and then).
   void OnScanMessage(const sensor_msgs::LaserScan::ConstPtr& msg) {
     pending_.push_back(msg);
-    while (pending_.size() > kPendingScans) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a scan, no tf for it at %.3f s",
-                        pending_.front()->header.stamp.toSec());
-      DropPending();
-    }
+    while (pending_.size() > kPendingScans) DropPending("no tf for it yet, the queue is full");
     ProcessPending();
   }
 
@@ -104,14 +100,14 @@ class OperatorNode {
       bool newer_ready = false;
       for (size_t i = 1; i < pending_.size() && !newer_ready; ++i) newer_ready = Transformable(*pending_[i]);
       if (!newer_ready) return;
-      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a scan at %.3f s, no tf for it",
-                        msg->header.stamp.toSec());
-      DropPending();
+      DropPending("no tf for it, a newer scan has one");
     }
   }
 
-  // Drops the oldest pending scan; in lockstep its work counts as done.
-  void DropPending() {
+  // Drops the oldest pending scan (a throttled warning); in lockstep its work counts as done.
+  void DropPending(const char* why) {
+    ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped the scan at %.3f s: %s",
+                      pending_.front()->header.stamp.toSec(), why);
     progress_.Done("scan", SimProgressReporter::NextScan(*pending_.front()));
     pending_.pop_front();
   }

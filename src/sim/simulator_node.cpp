@@ -254,7 +254,7 @@ class SimulatorNode {
     const ros::WallTime join_deadline = ros::WallTime::now() + ros::WallDuration(join_timeout_s_);
     while (ros::ok()) {
       queue->callAvailable(ros::WallDuration(0.0));
-      if (participants_ > 0 && !WaitForJoins(join_deadline)) {
+      if (participants_ > 0 && !WaitForJoins(join_deadline, queue)) {
         ResetPacing();
         continue;
       }
@@ -307,7 +307,7 @@ class SimulatorNode {
 
   // Lockstep start: false while fewer than lockstep_participants nodes joined and the deadline is
   // ahead (the clock holds, republished for nodes that start late); true from then on.
-  bool WaitForJoins(const ros::WallTime& deadline) {
+  bool WaitForJoins(const ros::WallTime& deadline, ros::CallbackQueue* queue) {
     const size_t joined = sync_.ActiveCount();
     const bool late = ros::WallTime::now() >= deadline;
     if (joined >= static_cast<size_t>(participants_) || late) {
@@ -325,7 +325,7 @@ class SimulatorNode {
       PublishClock();
       last_hold_clock_ = ros::WallTime::now();
     }
-    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.01));
+    queue->callAvailable(ros::WallDuration(0.01));
     return false;
   }
 

@@ -108,29 +108,22 @@ class LockstepTest(unittest.TestCase):
         self.assertGreaterEqual(time.time() - held_wall, 0.9 * timeout_s,
                                 "dropped before the timeout")
 
-        # 2. It reports again: it is back and holds the clock again.
-        back_until = w.now() + 1.0
-        dead.publish(SimProgress(node=DEAD, until=rospy.Time.from_sec(back_until)))
-        self.assertGreaterEqual(w.wait_clock(back_until + lag_s - 0.05, WAIT_S),
-                                back_until + lag_s - 0.05)
-        time.sleep(0.5 * timeout_s)
-        self.assertLessEqual(w.now(), back_until + lag_s + 1e-6,
-                             "the rejoined participant does not hold the clock")
-        # Released for good: a report far ahead.
-        dead.publish(SimProgress(node=DEAD, until=rospy.Time.from_sec(1e6)))
-        time.sleep(0.5)
+        def holds(node, hold_s, message):
+            """`node` reports 1 s ahead of the clock: the clock gets there (less the lag) and
+            stays for hold_s of wall time; then a report far ahead releases it."""
+            until = w.now() + 1.0
+            dead.publish(SimProgress(node=node, until=rospy.Time.from_sec(until)))
+            self.assertGreaterEqual(w.wait_clock(until + lag_s - 0.05, WAIT_S), until + lag_s - 0.05)
+            time.sleep(hold_s)
+            self.assertLessEqual(w.now(), until + lag_s + 1e-6, message)
+            dead.publish(SimProgress(node=node, until=rospy.Time.from_sec(1e6)))
+            time.sleep(0.5)
 
+        # 2. It reports again: it is back and holds the clock again.
+        holds(DEAD, 0.5 * timeout_s, "the rejoined participant does not hold the clock")
         # 2b. A participant that holds the clock beyond the timeout but still runs (this test
         # node: the master knows it and it answers on its API) is waited for, not dropped.
-        me = rospy.get_name()
-        alive_until = w.now() + 1.0
-        dead.publish(SimProgress(node=me, until=rospy.Time.from_sec(alive_until)))
-        self.assertGreaterEqual(w.wait_clock(alive_until + lag_s - 0.05, WAIT_S),
-                                alive_until + lag_s - 0.05)
-        time.sleep(1.5 * timeout_s)
-        self.assertLessEqual(w.now(), alive_until + lag_s + 1e-6,
-                             "a slow participant that still runs was dropped")
-        dead.publish(SimProgress(node=me, until=rospy.Time.from_sec(1e6)))
+        holds(rospy.get_name(), 1.5 * timeout_s, "a slow participant that still runs was dropped")
 
         # 3. The run goes on at the slow wanderer's pace, never ahead of anyone by more than the lag.
         self.assertGreaterEqual(w.wait_clock(RUN_TO_S, WAIT_S), RUN_TO_S)
