@@ -94,6 +94,24 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
         settle_mark_[cell] = 1;
         ++settle_remaining_;
       }
+    bounds_.clear();
+    next_bound_ = 0;
+    if (!options.settle_bounds.empty()) {
+      assert(options.settle_bounds.size() == options.settle_cells.size());
+      for (size_t k = 0; k < options.settle_cells.size(); ++k) {
+        const int cell = options.settle_cells[k];
+        if (cell >= 0 && static_cast<size_t>(cell) < n && settle_mark_[cell])
+          bounds_.emplace_back(options.settle_bounds[k], cell);
+      }
+      // A cell listed twice is waited for up to the larger of its bounds.
+      std::sort(bounds_.begin(), bounds_.end(), [](const auto& a, const auto& b) {
+        return a.second != b.second ? a.second < b.second : a.first > b.first;
+      });
+      bounds_.erase(std::unique(bounds_.begin(), bounds_.end(),
+                                [](const auto& a, const auto& b) { return a.second == b.second; }),
+                    bounds_.end());
+      std::sort(bounds_.begin(), bounds_.end());
+    }
     stop_at_once_ = !options.settle_cells.empty() && settle_remaining_ == 0;
     if (multi)
       options.record_parents ? run<true, true>(options, result) : run<true, false>(options, result);
@@ -147,6 +165,52 @@ void Wavefront::sortBucket(uint32_t base, Entry* begin, size_t m) {
     i = j;
   }
   std::copy(sorted_.begin(), sorted_.end(), begin);
+}
+
+void Wavefront::passBounds(uint64_t base) {
+  // Every cell of cost < base is settled: a settle cell still waiting with a bound below base
+  // costs more than its bound, so the wave need not wait for it.
+  for (; next_bound_ < bounds_.size() && bounds_[next_bound_].first < base; ++next_bound_) {
+    const int cell = bounds_[next_bound_].second;
+    if (settle_mark_[cell]) {
+      settle_mark_[cell] = 0;
+      --settle_remaining_;
+    }
+  }
+}
+
+int Wavefront::markReachable(int cell, std::vector<uint8_t>* reachable) {
+  const int width = geometry_.width, height = geometry_.height;
+  reachable->assign(graph_.size(), 0);
+  if (cell < 0 || static_cast<size_t>(cell) >= graph_.size() || graph_[cell] == kBlocked) return 0;
+  uint8_t* const mark = reachable->data();
+  const uint16_t* const graph = graph_.data();
+  int count = 0;
+  fill_stack_.assign(1, cell);
+  while (!fill_stack_.empty()) {
+    const int seed = fill_stack_.back();
+    fill_stack_.pop_back();
+    if (mark[seed]) continue;
+    // The passable unmarked span of the seed's row, marked at once.
+    const int row = seed / width * width;
+    int left = seed, right = seed;
+    while (left > row && graph[left - 1] != kBlocked && !mark[left - 1]) --left;
+    while (right < row + width - 1 && graph[right + 1] != kBlocked && !mark[right + 1]) ++right;
+    std::fill(mark + left, mark + right + 1, uint8_t{1});
+    count += right - left + 1;
+    // One seed per passable unmarked run next to the span in the rows below and above.
+    for (const int offset : {-width, width}) {
+      const int y = row / width + (offset < 0 ? -1 : 1);
+      if (y < 0 || y >= height) continue;
+      bool in_run = false;
+      for (int c = left + offset; c <= right + offset; ++c) {
+        const bool open = graph[c] != kBlocked && !mark[c];
+        if (open && !in_run) fill_stack_.push_back(c);
+        in_run = open;
+      }
+    }
+  }
+  return count;
 }
 
 template <bool kMulti, bool kParents>
@@ -229,6 +293,10 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
     if (static_cast<uint64_t>(bucket) * kStraightStep > max_cost) {
       bounded = true;
       break;
+    }
+    if (next_bound_ < bounds_.size()) {
+      passBounds(static_cast<uint64_t>(bucket) * kStraightStep);
+      if (settle_remaining_ == 0) break;
     }
     const size_t slot = bucket & kRingMask;
     const size_t count = ring_size[slot];

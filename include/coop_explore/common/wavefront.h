@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "coop_explore/common/grid.h"
@@ -57,6 +58,10 @@ struct WavefrontOptions {
   // Stop once every one of these cells is settled (cells outside the grid or never reached do not
   // hold the wave up: it then ends as without them). Empty: no such stop.
   std::vector<int> settle_cells;
+  // Empty, or one bound per settle_cells entry: the wave need not settle settle_cells[k] beyond
+  // settle_bounds[k], so the stop above also counts a cell as done once the wave has settled
+  // every cell of cost <= its bound without reaching it (its cost is then > the bound).
+  std::vector<uint32_t> settle_bounds;
   // Remember each cell's parent (for ExtractPath); off saves memory and time.
   bool record_parents = true;
   // Fill WavefrontResult::order; off saves time (a sort per cost bucket).
@@ -66,8 +71,9 @@ struct WavefrontOptions {
 };
 
 // After an early stop (stop_cell, settle_cells, max_cost) every cell whose cost is at most the
-// cost of the last cell the stop waited for (or max_cost) is settled with its exact cost and
-// label; cells a little beyond may be settled too; all others read kUnreached / -1.
+// cost of the last cell the stop waited for (or max_cost; with settle_bounds: the largest
+// min(cost, bound) over the settle cells) is settled with its exact cost and label; cells a
+// little beyond may be settled too; all others read kUnreached / -1.
 struct WavefrontResult {
   GridGeometry geometry;
   std::vector<uint32_t> cost;   // kUnreached where no wave arrived
@@ -112,6 +118,13 @@ class Wavefront {
   void compute(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
                WavefrontResult* result);
 
+  // Sets (*reachable)[i] = 1 for every cell a wave from `cell` reaches with no bound and 0 for
+  // all others (resized to the grid), and returns their count: the passable cells 4-connected
+  // to `cell` (a diagonal step needs both axis neighbours passable, so diagonals connect nothing
+  // that axis steps do not). A blocked or outside `cell` reaches nothing. A scanline fill: a few
+  // ns per cell, several times cheaper than the wave itself.
+  int markReachable(int cell, std::vector<uint8_t>* reachable);
+
  private:
   struct Entry {
     uint32_t cost;
@@ -133,6 +146,12 @@ class Wavefront {
   std::vector<uint32_t> count_;   // sortBucket's scratch
   std::vector<uint8_t> settle_mark_;  // 1 on settle_cells not yet settled (all 0 between runs)
   int settle_remaining_ = 0;
+  // settle_bounds as (bound, cell), by increasing bound; next_bound_ the first not yet passed.
+  std::vector<std::pair<uint32_t, int32_t>> bounds_;
+  size_t next_bound_ = 0;
+  // Gives up, before the bucket of costs from `base`, the settle cells whose bound is below it.
+  void passBounds(uint64_t base);
+  std::vector<int32_t> fill_stack_;  // markReachable's seeds
   bool stop_at_once_ = false;
   // Sources after validation: (initial cost, position in the sources list, cell, label).
   struct Start {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstring>
 
 namespace coop_explore {
 
@@ -33,31 +34,93 @@ bool IsFrontierCell(const Costmap& costmap, int cell, bool map_border_is_frontie
   return false;
 }
 
-std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
-                                    const FrontierSearchOptions& options) {
-  assert(from_robot.geometry == costmap.geometry);
+namespace {
+
+// The frontier cells among the cells `reached` accepts, by increasing index. Interior cells are
+// tested inline, border cells by IsFrontierCell.
+template <typename Reached>
+std::vector<int> FrontierCellsWhere(const Costmap& costmap, bool map_border_is_frontier,
+                                    Reached&& reached) {
   const GridGeometry& g = costmap.geometry;
-  // 0: not a frontier cell, 1: frontier cell not yet grouped, 2: grouped.
-  std::vector<uint8_t> mark(static_cast<size_t>(g.size()), 0);
-  std::vector<int> candidates;
-  // Every reached cell, by index (the grouping below does not depend on the order; `order` need
-  // not have been recorded). Interior cells are tested inline, border cells by IsFrontierCell.
+  std::vector<int> cells;
   const int width = g.width, height = g.height;
   const int8_t* const occupancy = costmap.occupancy.data();
   for (int cy = 0; cy < height; ++cy)
     for (int cx = 0; cx < width; ++cx) {
       const int cell = cy * width + cx;
-      if (from_robot.cost[static_cast<size_t>(cell)] == kUnreached || occupancy[cell] != kFree)
-        continue;
+      if (occupancy[cell] != kFree || !reached(cell)) continue;
       const bool frontier =
           cx > 0 && cy > 0 && cx < width - 1 && cy < height - 1
               ? occupancy[cell - 1] == kUnknown || occupancy[cell + 1] == kUnknown ||
                     occupancy[cell - width] == kUnknown || occupancy[cell + width] == kUnknown
-              : IsFrontierCell(costmap, cell, options.map_border_is_frontier);
-      if (!frontier) continue;
-      mark[static_cast<size_t>(cell)] = 1;
-      candidates.push_back(cell);
+              : IsFrontierCell(costmap, cell, map_border_is_frontier);
+      if (frontier) cells.push_back(cell);
     }
+  return cells;
+}
+
+}  // namespace
+
+std::vector<int> FindFrontierCells(const Costmap& costmap, const std::vector<uint8_t>& reachable,
+                                   bool map_border_is_frontier) {
+  assert(reachable.size() == static_cast<size_t>(costmap.geometry.size()));
+  // As FrontierCellsWhere, but the reachable cells (often a small part of a large map) are found
+  // eight at a time: a word of unreachable cells is skipped at once.
+  const GridGeometry& g = costmap.geometry;
+  const int width = g.width, height = g.height;
+  const int8_t* const occupancy = costmap.occupancy.data();
+  const uint8_t* const r = reachable.data();
+  std::vector<int> cells;
+  for (int cy = 0; cy < height; ++cy) {
+    const int row = cy * width;
+    const bool inner_row = cy > 0 && cy < height - 1;
+    for (int cx = 0; cx < width;) {
+      const int cell = row + cx;
+      if (cx + 8 <= width) {
+        uint64_t word;
+        std::memcpy(&word, r + cell, sizeof(word));
+        if (word == 0) {
+          cx += 8;
+          continue;
+        }
+      }
+      if (r[cell] && occupancy[cell] == kFree) {
+        const bool frontier =
+            inner_row && cx > 0 && cx < width - 1
+                ? occupancy[cell - 1] == kUnknown || occupancy[cell + 1] == kUnknown ||
+                      occupancy[cell - width] == kUnknown || occupancy[cell + width] == kUnknown
+                : IsFrontierCell(costmap, cell, map_border_is_frontier);
+        if (frontier) cells.push_back(cell);
+      }
+      ++cx;
+    }
+  }
+  return cells;
+}
+
+std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
+                                    const FrontierSearchOptions& options) {
+  assert(from_robot.geometry == costmap.geometry);
+  const uint32_t* const cost = from_robot.cost.data();
+  return GroupFrontiers(costmap, from_robot,
+                        FrontierCellsWhere(costmap, options.map_border_is_frontier,
+                                           [cost](int cell) { return cost[cell] != kUnreached; }),
+                        options);
+}
+
+std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
+                                     const std::vector<int>& candidates,
+                                     const FrontierSearchOptions& options) {
+  assert(from_robot.geometry == costmap.geometry);
+  const GridGeometry& g = costmap.geometry;
+  assert(std::is_sorted(candidates.begin(), candidates.end()));
+  // Per candidate: grouped yet. Neighbours are looked up in the sorted candidates (no grid-sized
+  // array: frontier cells are few, the grid is large).
+  std::vector<uint8_t> grouped(candidates.size(), 0);
+  const auto position = [&candidates](int cell) {
+    const auto it = std::lower_bound(candidates.begin(), candidates.end(), cell);
+    return it != candidates.end() && *it == cell ? it - candidates.begin() : -1;
+  };
 
   const int neighbours = options.connectivity == 4 ? 4 : 8;
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
@@ -71,11 +134,11 @@ std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResul
   std::vector<Frontier> frontiers;
   std::vector<int> stack;
   // Each group is the connected set of its seed; its cells are sorted by cost below.
-  for (const int seed : candidates) {
-    if (mark[static_cast<size_t>(seed)] != 1) continue;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (grouped[k]) continue;
     Frontier f;
-    mark[static_cast<size_t>(seed)] = 2;
-    stack.assign(1, seed);
+    grouped[k] = 1;
+    stack.assign(1, candidates[k]);
     while (!stack.empty()) {
       const int cell = stack.back();
       stack.pop_back();
@@ -85,8 +148,9 @@ std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResul
         const int nx = cx + kDx[k], ny = cy + kDy[k];
         if (!g.contains(nx, ny)) continue;
         const int next = g.index(nx, ny);
-        if (mark[static_cast<size_t>(next)] != 1) continue;
-        mark[static_cast<size_t>(next)] = 2;
+        const auto at = position(next);
+        if (at < 0 || grouped[static_cast<size_t>(at)]) continue;
+        grouped[static_cast<size_t>(at)] = 1;
         stack.push_back(next);
       }
     }

@@ -7,15 +7,17 @@ namespace coop_explore {
 namespace {
 
 // A wave on the grid prepared in `wavefront` into *result: costs (and labels if asked) only.
+// `settle_bounds`: empty or one per settle cell (WavefrontOptions::settle_bounds).
 void Wave(Wavefront* wavefront, const std::vector<WavefrontSource>& sources,
           const std::vector<int>& settle_cells, uint32_t max_cost, WavefrontResult* result,
-          bool labels = false) {
+          bool labels = false, const std::vector<uint32_t>& settle_bounds = {}) {
   WavefrontOptions options;
   options.record_parents = false;
   options.record_order = false;
   options.record_labels = labels;
   options.max_cost = max_cost;
   options.settle_cells = settle_cells;
+  options.settle_bounds = settle_bounds;
   wavefront->compute(sources, options, result);
 }
 
@@ -118,9 +120,18 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
   StrategyWorkspace local;
   StrategyWorkspace& ws = workspace != nullptr ? *workspace : local;
   ws.wavefront.setGrid(costmap.geometry, costmap.penalty);
+  // The frontier cells are known before the own wave runs (the cells it would reach are the
+  // passable cells connected to the robot, found by a fill several times cheaper than the
+  // wave), so the own wave stops once it has settled them all, not at the far end of the map.
+  ws.wavefront.markReachable(in.robot_cell, &ws.reachable);
+  const std::vector<int> candidates =
+      FindFrontierCells(costmap, ws.reachable, options.frontier_search.map_border_is_frontier);
   const WavefrontResult& own = ws.own;
-  Wave(&ws.wavefront, {{in.robot_cell, robot_id, 0}}, {}, kUnreached - 1, &ws.own);
-  in.frontiers = FindFrontiers(costmap, own, options.frontier_search);
+  if (!candidates.empty())
+    Wave(&ws.wavefront, {{in.robot_cell, robot_id, 0}}, candidates, kUnreached - 1, &ws.own);
+  else
+    ws.own.geometry = costmap.geometry;  // no frontier cell to group: the wave is not read
+  in.frontiers = GroupFrontiers(costmap, own, candidates, options.frontier_search);
   in.blacklisted_cell_count = ApplyBlacklist(costmap.geometry, blacklist, own, &in.frontiers);
   int first = 0;
   for (Frontier& f : in.frontiers) {
@@ -132,7 +143,7 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
   if (in.frontiers.empty()) {  // nothing for the other waves to measure
     if (in.blacklisted_cell_count == 0)
       for (int cell = 0; cell < costmap.geometry.size(); ++cell)
-        if (!own.reached(cell) &&
+        if (!ws.reachable[static_cast<size_t>(cell)] &&
             IsFrontierCell(costmap, cell, options.frontier_search.map_border_is_frontier))
           ++in.unreachable_frontier_cell_count;
     return in;
@@ -153,42 +164,71 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     // the smaller id). A WAITING teammate claims no region: it pursues no frontier, and if it
     // did, two robots could each leave the last frontiers to the other and wait forever (one of
     // them has it blacklisted, or it lies under the other's body).
-    std::vector<std::pair<int, int>> robots = {{robot_id, in.robot_cell}};
+    //
+    // The MultiWave's owner of a cell is, among the sources of least travel cost to it, the one
+    // listed first (wavefront.h), i.e. the smallest robot id; the own cost is known from the own
+    // wave, so only the teammates' wave runs (a multi-source wave of the teammates alone), and
+    // only as far as it can still beat the own cost of a frontier cell: a cell it has not
+    // reached by then is this robot's.
+    std::vector<std::pair<int, int>> robots;
     for (size_t i = 0; i < team.size(); ++i)
       if (team_cells[i] >= 0 && team[i].status != robot_status::kWaiting)
         robots.emplace_back(team[i].robot_id, team_cells[i]);
     std::sort(robots.begin(), robots.end());
-    std::vector<WavefrontSource> sources;
-    for (const auto& [id, cell] : robots) sources.push_back({cell, id, 0});
-    Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other, true);
-    in.multiwave_owner = AtFrontierCells(in, other.label);
+    in.multiwave_owner.assign(static_cast<size_t>(in.frontier_cell_count), robot_id);
+    if (!robots.empty()) {
+      std::vector<WavefrontSource> sources;
+      for (const auto& [id, cell] : robots) sources.push_back({cell, id, 0});
+      Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other, sources.size() > 1,
+           in.own_cost);
+      for (int j = 0; j < in.frontier_cell_count; ++j) {
+        const size_t cell = static_cast<size_t>(frontier_cells[static_cast<size_t>(j)]);
+        const uint32_t theirs = other.cost[cell], mine = in.own_cost[static_cast<size_t>(j)];
+        if (theirs == kUnreached || theirs > mine) continue;
+        const int owner = sources.size() > 1 ? other.label[cell] : sources.front().label;
+        if (theirs < mine || owner < robot_id) in.multiwave_owner[static_cast<size_t>(j)] = owner;
+      }
+    }
   }
   const std::vector<uint32_t> unreached(static_cast<size_t>(in.frontier_cell_count), kUnreached);
   if (needs.team_waves) {
     // A team member only counts at a frontier it is at least as close to as this robot, so its
-    // wave may stop beyond the largest frontier travel cost (cells beyond stay kUnreached).
+    // wave need not settle a frontier's cells beyond the frontier's travel cost, nor any cell
+    // beyond the largest one (cells beyond stay kUnreached).
     uint32_t bound = 0;
-    for (const Frontier& f : in.frontiers) bound = std::max(bound, f.travel_cost);
+    std::vector<uint32_t> cell_bounds;
+    cell_bounds.reserve(frontier_cells.size());
+    for (const Frontier& f : in.frontiers) {
+      bound = std::max(bound, f.travel_cost);
+      cell_bounds.insert(cell_bounds.end(), f.cells.size(), f.travel_cost);
+    }
     for (size_t i = 0; i < team.size(); ++i) {
       if (team_cells[i] < 0) {
         in.team_cost.push_back(unreached);
         continue;
       }
-      Wave(&ws.wavefront, {{team_cells[i], team[i].robot_id, 0}}, frontier_cells, bound, &other);
+      Wave(&ws.wavefront, {{team_cells[i], team[i].robot_id, 0}}, frontier_cells, bound, &other,
+           false, cell_bounds);
       in.team_cost.push_back(AtFrontierCells(in, other.cost));
     }
   }
   if (needs.target_waves) {
+    std::vector<int> target_cells;  // one wave per distinct target cell
     for (const TeamMemberState& member : team) {
       const int cell = member.has_target
                            ? SnapToPassable(costmap, member.target, options.snap_radius_m)
                            : -1;
+      const size_t same = static_cast<size_t>(
+          std::find(target_cells.begin(), target_cells.end(), cell) - target_cells.begin());
+      target_cells.push_back(cell);
       if (cell < 0) {
         in.target_cost.push_back(unreached);
-        continue;
+      } else if (same + 1 < target_cells.size()) {  // two members share a target cell
+        in.target_cost.push_back(in.target_cost[same]);
+      } else {
+        Wave(&ws.wavefront, {{cell, member.robot_id, 0}}, frontier_cells, kUnreached - 1, &other);
+        in.target_cost.push_back(AtFrontierCells(in, other.cost));
       }
-      Wave(&ws.wavefront, {{cell, member.robot_id, 0}}, frontier_cells, kUnreached - 1, &other);
-      in.target_cost.push_back(AtFrontierCells(in, other.cost));
     }
   }
   return in;

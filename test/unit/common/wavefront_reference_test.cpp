@@ -132,6 +132,34 @@ void ExpectMatches(const Reference& ref, const WavefrontResult& r, const std::st
   ASSERT_EQ(r.order, ref.order) << what;
 }
 
+// After an early stop: every cell of reference cost <= bound is exact, every reached cell is
+// exact (cost, label, parents if recorded), and `order` lists exactly the reached cells, sorted.
+// Returns the number of reached cells.
+int ExpectEarlyStopExact(const Reference& ref, const WavefrontResult& r, uint32_t bound,
+                         const std::string& what) {
+  int reached = 0;
+  for (size_t i = 0; i < ref.cost.size(); ++i) {
+    if (ref.cost[i] <= bound) {
+      EXPECT_EQ(r.cost[i], ref.cost[i]) << what << " cell " << i;
+    }
+    if (r.cost[i] == kUnreached) {
+      EXPECT_EQ(r.label[i], -1) << what;
+      continue;
+    }
+    ++reached;
+    EXPECT_EQ(r.cost[i], ref.cost[i]) << what;
+    EXPECT_EQ(r.label[i], ref.label[i]) << what;
+    if (!r.parent.empty()) {
+      EXPECT_EQ(r.parent[i], ref.parent[i]) << what;
+    }
+  }
+  EXPECT_EQ(static_cast<int>(r.order.size()), reached) << what;
+  EXPECT_TRUE(std::is_sorted(r.order.begin(), r.order.end(), [&](int a, int b) {
+    return std::make_pair(r.cost[a], a) < std::make_pair(r.cost[b], b);
+  })) << what;
+  return reached;
+}
+
 TEST(WavefrontReference, FullWaveMatchesTheReferenceExactly) {
   std::mt19937 rng(11);
   Wavefront reused;  // one workspace across grids of every size
@@ -183,6 +211,7 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
   std::mt19937 rng(12);
   Wavefront wavefront;
   WavefrontResult r;
+  int cut_by_bounds = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const GridGeometry g = RandomGeometry(rng);
     const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
@@ -208,38 +237,59 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
     ASSERT_EQ(r.order, expected_order) << what;
 
     // settle_cells / stop_cell: every cell up to the dearest awaited one is exact; the others are
-    // exact or unreached, and `order` lists exactly the reached cells.
-    for (int variant = 0; variant < 2; ++variant) {
+    // exact or unreached, and `order` lists exactly the reached cells. With settle_bounds a settle
+    // cell is awaited only up to its bound (cells may repeat: the larger bound counts).
+    for (int variant = 0; variant < 3; ++variant) {
       WavefrontOptions stop;
       uint32_t bound = 0;
       if (variant == 0) {
         for (int k = 0; k < 4; ++k) stop.settle_cells.push_back(cell(rng));
         for (const int c : stop.settle_cells)
           if (ref.cost[c] != kUnreached) bound = std::max(bound, ref.cost[c]);
+      } else if (variant == 2) {
+        stop.record_parents = trial % 2 == 0;
+        for (int k = 0; k < 6; ++k) {
+          stop.settle_cells.push_back(k == 5 ? stop.settle_cells.front() : cell(rng));
+          stop.settle_bounds.push_back(std::uniform_int_distribution<uint32_t>(0, 20000)(rng));
+          const int c = stop.settle_cells.back();
+          if (ref.cost[c] != kUnreached)
+            bound = std::max(bound, std::min(ref.cost[c], stop.settle_bounds.back()));
+        }
       } else {
         stop.stop_cell = cell(rng);
         bound = ref.cost[stop.stop_cell];
       }
       wavefront.compute(sources, stop, &r);
-      int reached = 0;
-      for (int i = 0; i < g.size(); ++i) {
-        if (ref.cost[i] <= bound) {
-          ASSERT_EQ(r.cost[i], ref.cost[i]) << what << " variant " << variant;
-        }
-        if (r.cost[i] == kUnreached) {
-          ASSERT_EQ(r.label[i], -1) << what;
-          continue;
-        }
-        ++reached;
-        ASSERT_EQ(r.cost[i], ref.cost[i]) << what;
-        ASSERT_EQ(r.label[i], ref.label[i]) << what;
-        ASSERT_EQ(r.parent[i], ref.parent[i]) << what;
-      }
-      ASSERT_EQ(static_cast<int>(r.order.size()), reached) << what;
-      ASSERT_TRUE(std::is_sorted(r.order.begin(), r.order.end(), [&](int a, int b) {
-        return std::make_pair(r.cost[a], a) < std::make_pair(r.cost[b], b);
-      })) << what;
+      const int reached =
+          ExpectEarlyStopExact(ref, r, bound, what + " variant " + std::to_string(variant));
+      if (variant == 2)
+        cut_by_bounds += reached < static_cast<int>(std::count_if(
+                                       ref.cost.begin(), ref.cost.end(),
+                                       [](uint32_t c) { return c != kUnreached; }));
     }
+  }
+  EXPECT_GT(cut_by_bounds, 50);  // settle_bounds did stop waves early
+}
+
+// markReachable marks exactly the cells a full wave reaches.
+TEST(WavefrontReference, MarkReachableIsWhatTheWaveReaches) {
+  std::mt19937 rng(14);
+  Wavefront wavefront;
+  std::vector<uint8_t> reachable;
+  for (int trial = 0; trial < 300; ++trial) {
+    const GridGeometry g = RandomGeometry(rng);
+    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
+    const int start = std::uniform_int_distribution<int>(-1, g.size())(rng);
+    wavefront.setGrid(g, penalty);
+    const int count = wavefront.markReachable(start, &reachable);
+    const Reference ref = Dijkstra(g, penalty, {{start, 0, 0}});
+    ASSERT_EQ(reachable.size(), static_cast<size_t>(g.size()));
+    int expected = 0;
+    for (int i = 0; i < g.size(); ++i) {
+      ASSERT_EQ(reachable[i] != 0, ref.cost[i] != kUnreached) << "trial " << trial << " cell " << i;
+      expected += ref.cost[i] != kUnreached;
+    }
+    ASSERT_EQ(count, expected) << "trial " << trial;
   }
 }
 

@@ -49,6 +49,19 @@ struct Frontier {
 std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
                                     const FrontierSearchOptions& options);
 
+// The two halves of FindFrontiers, for a caller that knows the reachable cells before the wave
+// runs (BuildStrategyInput: its own wave then stops once the frontier cells are settled).
+// FindFrontierCells: the frontier cells among the cells marked in `reachable` (one entry per
+// cell, non-zero = reachable), by increasing index. GroupFrontiers: FindFrontiers on those cells
+// (`frontier_cells` by increasing index, as FindFrontierCells returns them); `from_robot` need
+// only hold the exact cost of each of them. FindFrontiers(c, w, o) ==
+// GroupFrontiers(c, w, FindFrontierCells(c, <cells w reached>, o.map_border_is_frontier), o).
+std::vector<int> FindFrontierCells(const Costmap& costmap, const std::vector<uint8_t>& reachable,
+                                   bool map_border_is_frontier);
+std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
+                                     const std::vector<int>& frontier_cells,
+                                     const FrontierSearchOptions& options);
+
 // True if `cell` is a frontier cell by the rule above (the reachability test aside).
 bool IsFrontierCell(const Costmap& costmap, int cell, bool map_border_is_frontier);
 

@@ -66,10 +66,10 @@ struct StrategyInput {
   // this robot and every team member, by robot id), -1 if none.
   std::vector<int32_t> multiwave_owner;
   // needs.team_waves: team_cost[i][j] = travel cost of team[i] to frontier cell j, exact where it
-  // is <= the largest frontier travel_cost (own cost of a frontier's closest cell), else exact or
-  // kUnreached (its wave stops there: enough to rank robots, a member farther from a frontier than
-  // this robot does not count), and kUnreached where its wave does not get (e.g. no passable cell
-  // near its pose).
+  // is <= the travel_cost of j's frontier (own cost of the frontier's closest cell), else exact
+  // or kUnreached (its wave stops there: enough to rank robots, a member farther from a frontier
+  // than this robot does not count), and kUnreached where its wave does not get (e.g. no
+  // passable cell near its pose).
   std::vector<std::vector<uint32_t>> team_cost;
   // needs.target_waves: target_cost[i][j] = travel cost from team[i]'s target to frontier cell j
   // (all kUnreached if team[i] has no target or it is not near a passable cell).
@@ -151,12 +151,15 @@ struct StrategyInputOptions {
 // none, gives the same input. One per exploration loop; not thread-safe.
 struct StrategyWorkspace {
   Wavefront wavefront;
+  std::vector<uint8_t> reachable;  // the cells the own wave can reach (Wavefront::markReachable)
   WavefrontResult own;    // the robot's own wave
   WavefrontResult other;  // the multiwave, team and target waves, one after the other
 };
-// The waves stop as soon as they have what the input needs: the own wave covers every reachable
-// cell (the frontier search needs them all); the multiwave, team and target waves stop once they
-// have settled every frontier cell, team waves also beyond the largest frontier travel_cost.
+// The waves stop as soon as they have what the input needs: the own wave once it has settled
+// every frontier cell (the reachable cells are found first, by Wavefront::markReachable); the
+// target waves once they have settled every frontier cell (one wave per distinct target cell);
+// the team waves (MinPos) also at each frontier's travel_cost; the MultiWave runs from the
+// teammates only (the own costs are the own wave's) and stops at each frontier cell's own cost.
 StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pose2D& pose,
                                  const std::vector<TeamMemberState>& team, double now_s,
                                  const StrategyNeeds& needs, const StrategyInputOptions& options,

@@ -1,5 +1,6 @@
-// BuildStrategyInput stops its multiwave, team and target waves early (once every frontier cell
-// is settled; team waves also beyond the largest frontier travel cost) and reuses one workspace.
+// BuildStrategyInput stops its waves early (the own and target waves once every frontier cell is
+// settled; team waves also beyond each frontier's travel cost; the MultiWave runs from the
+// teammates only, up to each frontier cell's own cost) and reuses one workspace.
 // Here the same inputs are rebuilt from full, fresh ComputeWavefront runs: the arrays agree where
 // the contract says so, and every strategy decides exactly the same.
 #include <algorithm>
@@ -78,7 +79,8 @@ TEST(EarlyStop, DecisionsAreThoseOfTheFullWaves) {
       const Eigen::Vector2d p = c.geometry.indexToWorld(free_cells[r]);
       TeamMemberState m = Member(r, {p.x(), p.y(), 0.0});
       m.has_target = r != 3;
-      m.target = c.geometry.indexToWorld(free_cells[r + 4]);
+      // Members 2 and 4 share a target cell in every other trial (one target wave for both).
+      m.target = c.geometry.indexToWorld(free_cells[r == 4 && trial % 2 == 0 ? 6 : r + 4]);
       team.push_back(m);
     }
     const Eigen::Vector2d own = c.geometry.indexToWorld(free_cells[0]);
@@ -91,13 +93,14 @@ TEST(EarlyStop, DecisionsAreThoseOfTheFullWaves) {
     const std::string what = "trial " + std::to_string(trial);
     EXPECT_EQ(early.multiwave_owner, full.multiwave_owner) << what;
     EXPECT_EQ(early.target_cost, full.target_cost) << what;
-    uint32_t bound = 0;
-    for (const Frontier& f : early.frontiers) bound = std::max(bound, f.travel_cost);
+    // Team costs: exact up to the travel cost of the cell's frontier, beyond exact or unreached.
+    std::vector<uint32_t> bound;
+    for (const Frontier& f : early.frontiers) bound.insert(bound.end(), f.cells.size(), f.travel_cost);
     ASSERT_EQ(early.team_cost.size(), full.team_cost.size());
     for (size_t i = 0; i < full.team_cost.size(); ++i)
       for (int j = 0; j < early.frontier_cell_count; ++j) {
         const uint32_t e = early.team_cost[i][j], f = full.team_cost[i][j];
-        if (f <= bound) {
+        if (f <= bound[static_cast<size_t>(j)]) {
           EXPECT_EQ(e, f) << what;
         } else {
           EXPECT_TRUE(e == f || e == kUnreached) << what;
@@ -121,7 +124,7 @@ TEST(EarlyStop, DecisionsAreThoseOfTheFullWaves) {
     }
   }
   EXPECT_GT(compared, 200);
-  EXPECT_GT(stopped_early, 0);  // the bound did cut some team waves short
+  EXPECT_GT(stopped_early, 0);  // the bounds did cut some team waves short
 }
 
 }  // namespace

@@ -152,6 +152,55 @@ TEST(FrontierSearch, MatchesBruteForceOnRandomGrids) {
   }
 }
 
+// BuildStrategyInput's path: the reachable cells first (Wavefront::markReachable), their frontier
+// cells, a wave that stops once those are settled, then the grouping: the same frontiers, in
+// the same order, with the same costs, as FindFrontiers on the full wave.
+TEST(FrontierSearch, FrontierCellsOfTheReachableCellsGroupLikeTheFullSearch) {
+  std::mt19937 rng(12);
+  int stopped_early = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Costmap c = testing::RandomCostmap(10 + trial % 23, 8 + trial % 17, 0.55 + 0.1 * (trial % 4), &rng);
+    const int start = c.geometry.index(c.geometry.width / 2, c.geometry.height / 2);
+    c.occupancy[start] = kFree;
+    c.penalty[start] = 0;
+    for (uint16_t& p : c.penalty)
+      if (p != kBlocked && rng() % 3 == 0) p = static_cast<uint16_t>(rng() % 200);
+    FrontierSearchOptions o = AllSizes();
+    o.map_border_is_frontier = trial % 2 == 0;
+    o.connectivity = trial % 3 == 0 ? 4 : 8;
+    const WavefrontResult full = ComputeWavefront(c.geometry, c.penalty, {{start, 0, 0}});
+    const std::vector<Frontier> expected = FindFrontiers(c, full, o);
+
+    Wavefront wavefront;
+    wavefront.setGrid(c.geometry, c.penalty);
+    std::vector<uint8_t> reachable;
+    const int count = wavefront.markReachable(start, &reachable);
+    int reached = 0;
+    for (int i = 0; i < c.geometry.size(); ++i) {
+      ASSERT_EQ(reachable[i] != 0, full.reached(i)) << "trial " << trial << " cell " << i;
+      reached += full.reached(i);
+    }
+    ASSERT_EQ(count, reached);
+    const std::vector<int> cells = FindFrontierCells(c, reachable, o.map_border_is_frontier);
+    WavefrontOptions stop;
+    stop.settle_cells = cells;
+    WavefrontResult early;
+    wavefront.compute({{start, 0, 0}}, stop, &early);
+    int settled = 0;
+    for (int i = 0; i < c.geometry.size(); ++i) settled += early.reached(i);
+    stopped_early += settled < reached;
+    const std::vector<Frontier> found = GroupFrontiers(c, early, cells, o);
+    ASSERT_EQ(found.size(), expected.size()) << "trial " << trial;
+    for (size_t f = 0; f < found.size(); ++f) {
+      EXPECT_EQ(found[f].cells, expected[f].cells) << "trial " << trial;
+      EXPECT_EQ(found[f].travel_cost, expected[f].travel_cost);
+      EXPECT_EQ(found[f].first, expected[f].first);
+      EXPECT_EQ(found[f].centroid, expected[f].centroid);
+    }
+  }
+  EXPECT_GT(stopped_early, 5);  // the settle stop did cut waves short
+}
+
 TEST(FrontierSearch, OptionsValidate) {
   FrontierSearchOptions o;
   EXPECT_TRUE(o.Validate().empty());

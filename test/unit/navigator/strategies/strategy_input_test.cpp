@@ -68,8 +68,13 @@ TEST(BuildStrategyInput, ComputesOnlyTheWavesItIsAskedFor) {
     const int x = c.geometry.cellX(all.cellAt(j));
     EXPECT_EQ(all.own_cost[j], std::abs(x - 2) * kStraightStep);
     EXPECT_EQ(all.target_cost[0][j], std::abs(x - 7) * kStraightStep);
-    // Robot 1's wave stops beyond the farthest frontier cell of robot 0 (5 m): x=1 is 5 m away.
-    EXPECT_EQ(all.team_cost[0][j], std::abs(x - 6) * kStraightStep);
+  }
+  // Robot 1's wave (MinPos) only needs each frontier as far as robot 0 is from it: x=7 (1 m from
+  // robot 1, 5 m from robot 0) is exact; x=1 (5 m from robot 1, 1 m from robot 0) is not reached,
+  // the wave stopped after 2 m.
+  for (int j = 0; j < 2; ++j) {
+    const int x = c.geometry.cellX(all.cellAt(j));
+    EXPECT_EQ(all.team_cost[0][j], x == 7 ? 1 * kStraightStep : kUnreached) << "x=" << x;
   }
 }
 
