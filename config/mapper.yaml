@@ -12,6 +12,7 @@ occupied_ratio: 0.3  # [1] a cell is occupied when hits / (hits + misses) reache
 max_free_range_m: 30.0  # [m] free space is traced at most this far along a beam (also capped by the laser's range_max)
 grow_margin_m: 5.0  # [m] the grid grows by at least this beyond the scans that need room
 max_extent_m: 250.0  # [m] scan endpoints are clipped to this distance from the map origin
+footprint_free_radius_m: 0.25  # [m] the cells within this radius of each keyframe's base_link are free (no laser sees under the robot), except where its own beams end; the Pioneer 3-AT's half width, 0 = off
 
 # Scan matcher (correlative branch-and-bound search + Gauss-Newton refinement)
 matcher_field_resolution_m: 0.05  # [m] cell size of the likelihood field scans are matched against
@@ -34,11 +35,17 @@ graph_function_tolerance: 0.0001  # [1] relative cost change at which an optimis
 
 # Front end
 local_map_keyframes: 8  # [keyframes] a new keyframe is matched against this many neighbouring keyframes (by seq) of its robot
+local_team_keyframes: 8  # [keyframes] ... and against up to this many keyframes of the other robots near it (a robot whose view teammates block sees too little alone; robots start packed and travel in queues)
+local_team_keyframes_per_robot: 2  # [keyframes] at most this many of them from one robot (nearest first)
+local_team_radius_m: 3.0  # [m] those keyframes are within this distance of the new one (current estimates)
 local_search_window_m: 0.3  # [m] translation search window around the odometry / sender estimate
 local_search_window_rad: 0.2  # [rad] rotation search window
 match_max_range_m: 20.0  # [m] returns farther than this are not used for matching (long ranges keep the heading in open terrain)
+match_seen_side_only: 1  # [0/1] match only against map points whose surface faces the scan's sensor (the far face of a thin wall, seen from the other side, would pull the match through it)
 match_point_spacing_m: 0.1  # [m] scan points used for matching are thinned to this spacing
 min_match_score: 0.35  # [1] a front-end match scoring below this keeps the odometry estimate
+teammate_body_radius_m: 0.45  # [m] returns within this of where another robot was at the scan's time (its keyframes: between the two around that time, or ahead of its newest) are not used for matching nor drawn as obstacles; the Pioneer 3-AT's half diagonal (0.40) plus estimate error, 0 = off
+teammate_max_speed_mps: 0.75  # [m/s] a robot is at most this fast (and at most min_travel_distance_m) ahead of its newest keyframe
 front_end_max_correction_m: 0.15  # [m] a front-end match moving the keyframe further than this from its odometry prediction (previous keyframe + odometry) is refused as a wrong match (thin walls seen from both sides)
 front_end_max_correction_rad: 0.15  # [rad] ... or turning it more than this
 odom_sigma_xy_m: 0.02  # [m] odometry edge noise: sigma_xy = this + odom_sigma_xy_per_m * distance

@@ -14,6 +14,8 @@ std::vector<std::string> GridBuilderOptions::Validate() const {
   if (!(max_free_range_m > 0.0)) p.push_back("max_free_range_m must be > 0");
   if (!(grow_margin_m >= 0.0)) p.push_back("grow_margin_m must be >= 0");
   if (!(max_extent_m > 1.0)) p.push_back("max_extent_m must be > 1");
+  if (!(footprint_free_radius_m >= 0.0 && footprint_free_radius_m <= 2.0))
+    p.push_back("footprint_free_radius_m must be in [0, 2]");
   return p;
 }
 
@@ -61,7 +63,7 @@ void GridBuilder::EnsureContains(const Eigen::Vector2i& lo, const Eigen::Vector2
 }
 
 void GridBuilder::Render(const Scan& scan, const Pose2D& sensor_offset, const Pose2D& base_pose,
-                         int sign) {
+                         const std::vector<bool>& not_obstacle, int sign) {
   const double res = options_.resolution_m;
   const Pose2D sensor = base_pose * sensor_offset;
   const double free_range = std::min(options_.max_free_range_m, scan.layout.range_max_m);
@@ -73,8 +75,10 @@ void GridBuilder::Render(const Scan& scan, const Pose2D& sensor_offset, const Po
   // Beam end cells (and whether they are hits), in beam order.
   struct Beam {
     Eigen::Vector2i end;
-    bool hit;
+    bool hit;       // the end cell counts a hit
+    bool end_free;  // the end cell counts a miss (a no-return beam)
   };
+  const bool masked = not_obstacle.size() == scan.ranges.size();
   std::vector<Beam> beams;
   beams.reserve(scan.ranges.size());
   const Eigen::Vector2i origin = cell_of(sensor.translation());
@@ -82,16 +86,24 @@ void GridBuilder::Render(const Scan& scan, const Pose2D& sensor_offset, const Po
   for (size_t k = 0; k < scan.ranges.size(); ++k) {
     const float r = scan.ranges[k];
     if (std::isnan(r)) continue;
-    const bool hit = std::isfinite(r) && r <= free_range;
-    const double length = hit ? r : free_range;
+    const bool returned = std::isfinite(r) && r <= free_range;
+    const double length = returned ? r : free_range;
     const double a = sensor.theta + scan.layout.angle_min_rad + k * scan.layout.angle_increment_rad;
     const Eigen::Vector2i end =
         cell_of(sensor.translation() + length * Eigen::Vector2d(std::cos(a), std::sin(a)));
-    beams.push_back({end, hit});
+    beams.push_back({end, returned && !(masked && not_obstacle[k]), !returned});
     lo = lo.cwiseMin(end);
     hi = hi.cwiseMax(end);
   }
   if (beams.empty()) return;
+  // The footprint's cells (centre cell and those whose centres are within the radius).
+  const double fr = options_.footprint_free_radius_m;
+  const Eigen::Vector2i centre = cell_of(base_pose.translation());
+  const int fc = static_cast<int>(std::ceil(fr / res));
+  if (fr > 0.0) {
+    lo = lo.cwiseMin(centre - Eigen::Vector2i::Constant(fc));
+    hi = hi.cwiseMax(centre + Eigen::Vector2i::Constant(fc));
+  }
   if (sign > 0) EnsureContains(lo, hi);
   if (width_ == 0) return;
   if (++pass_ == 0) {  // wrapped: forget old passes
@@ -140,13 +152,27 @@ void GridBuilder::Render(const Scan& scan, const Pose2D& sensor_offset, const Po
         y += sy;
       }
     }
-    if (!b.hit && inside(x, y)) {  // a no-return beam's last cell is free too
+    if (b.end_free && inside(x, y)) {  // a no-return beam's last cell is free too
       const int i = LocalIndex(x, y);
       if (stamp_[i] != pass_) {
         stamp_[i] = pass_;
         count(misses_[i]);
       }
     }
+  }
+  // The footprint: free where this scan's beams did not end.
+  if (fr > 0.0) {
+    const double r2 = fr * fr;
+    for (int y = centre.y() - fc; y <= centre.y() + fc; ++y)
+      for (int x = centre.x() - fc; x <= centre.x() + fc; ++x) {
+        const Eigen::Vector2d c((x + 0.5) * res, (y + 0.5) * res);
+        if (!(x == centre.x() && y == centre.y()) && (c - base_pose.translation()).squaredNorm() > r2) continue;
+        if (!inside(x, y)) continue;
+        const int i = LocalIndex(x, y);
+        if (stamp_[i] == pass_) continue;
+        stamp_[i] = pass_;
+        count(misses_[i]);
+      }
   }
   if (sign > 0) {
     if (!any_observed_) {

@@ -51,11 +51,16 @@ std::vector<std::string> MapperOptions::Validate() const {
     if (!(v >= 0.0 && v <= 1.0)) p.push_back(std::string(name) + " must be in [0, 1]");
   };
   if (local_map_keyframes < 1) p.push_back("local_map_keyframes must be >= 1");
+  if (local_team_keyframes < 0) p.push_back("local_team_keyframes must be >= 0");
+  if (local_team_keyframes_per_robot < 1) p.push_back("local_team_keyframes_per_robot must be >= 1");
+  non_negative(local_team_radius_m, "local_team_radius_m");
   positive(local_search_window_m, "local_search_window_m");
   positive(local_search_window_rad, "local_search_window_rad");
   positive(match_max_range_m, "match_max_range_m");
   non_negative(match_point_spacing_m, "match_point_spacing_m");
   fraction(min_match_score, "min_match_score");
+  non_negative(teammate_body_radius_m, "teammate_body_radius_m");
+  non_negative(teammate_max_speed_mps, "teammate_max_speed_mps");
   positive(front_end_max_correction_m, "front_end_max_correction_m");
   positive(front_end_max_correction_rad, "front_end_max_correction_rad");
   non_negative(team_prior_max_disagreement_m, "team_prior_max_disagreement_m");
@@ -113,6 +118,7 @@ Mapper::Mapper(const MapperOptions& options, int robot_id, const std::vector<Pos
       graph_(options.graph),
       grid_(options.grid),
       chains_(start_poses.size()),
+      by_stamp_(start_poses.size()),
       layouts_(start_poses.size()),
       prior_node_(start_poses.size(), -1),
       last_closure_at_(start_poses.size(), std::vector<int>(start_poses.size(), kNever)) {}
@@ -220,6 +226,22 @@ int Mapper::Insert(Keyframe kf) {
   node.points = ScanPoints(kf.scan, kf.sensor_offset, options_.match_max_range_m,
                            options_.match_point_spacing_m);
   for (const auto& p : node.points) node.max_point_range_m = std::max(node.max_point_range_m, p.norm());
+  {
+    // Which side of its surface each point was seen from: the normal of the chord through its
+    // neighbours (beam order), turned towards the sensor; the ray back to the sensor otherwise.
+    const Eigen::Vector2d sensor = kf.sensor_offset.translation();
+    node.facing.resize(node.points.size());
+    for (size_t i = 0; i < node.points.size(); ++i) {
+      const Eigen::Vector2d back = (sensor - node.points[i]).normalized();
+      node.facing[i] = back;
+      if (i == 0 || i + 1 == node.points.size()) continue;
+      const Eigen::Vector2d chord = node.points[i + 1] - node.points[i - 1];
+      if (chord.norm() > options_.matcher.normal_max_chord_m || chord.norm() < 1e-6) continue;
+      Eigen::Vector2d n(-chord.y(), chord.x());
+      n.normalize();
+      node.facing[i] = n.dot(back) >= 0.0 ? n : -n;
+    }
+  }
   const double free_range = std::min(options_.grid.max_free_range_m, kf.scan.layout.range_max_m);
   for (float r : kf.scan.ranges)
     if (!std::isnan(r))
@@ -252,6 +274,7 @@ int Mapper::Insert(Keyframe kf) {
   }
   if (upper_nb) odom_edges_[{r, s}] = odom_edge(id, upper_nb->second);
   chain[s] = id;
+  by_stamp_[static_cast<size_t>(r)].emplace(nodes_[static_cast<size_t>(id)].keyframe.stamp_s, id);
 
   // A chain without its keyframe 0 is anchored by a weak prior at the sender's estimate.
   int& prior = prior_node_[static_cast<size_t>(r)];
@@ -269,10 +292,7 @@ int Mapper::Insert(Keyframe kf) {
   if (!fixed) FrontEnd(id);
   last_front_end_s_ = Seconds(t0);
 
-  Node& added = nodes_[static_cast<size_t>(id)];
-  grid_.Add(added.keyframe.scan, added.keyframe.sensor_offset, EstimateOf(id));
-  added.rendered = true;
-  added.rendered_pose = EstimateOf(id);
+  Draw(&nodes_[static_cast<size_t>(id)], EstimateOf(id));
   ++map_revision_;
 
   LoopClosures(id);
@@ -328,14 +348,96 @@ std::vector<Eigen::Vector2d> Mapper::MapPoints(const std::vector<int>& nodes, co
   lo.array() -= reach;
   hi.array() += reach;
   std::vector<Eigen::Vector2d> points;
+  const bool facing = options_.match_seen_side_only;
+  const Eigen::Vector2d sensor = (prior * scan.keyframe.sensor_offset).translation();
   for (int n : nodes) {
     const Pose2D& pose = EstimateOf(n);
-    for (const auto& p : nodes_[static_cast<size_t>(n)].points) {
-      const Eigen::Vector2d q = pose * p;
-      if (q.x() >= lo.x() && q.y() >= lo.y() && q.x() <= hi.x() && q.y() <= hi.y()) points.push_back(q);
+    const Node& node = nodes_[static_cast<size_t>(n)];
+    const Keyframe& kf = node.keyframe;
+    const std::vector<Segment> bodies = TeammatesAt(kf.robot_id, kf.stamp_s);
+    const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+    for (size_t i = 0; i < node.points.size(); ++i) {
+      const Eigen::Vector2d q = pose * node.points[i];
+      if (!(q.x() >= lo.x() && q.y() >= lo.y() && q.x() <= hi.x() && q.y() <= hi.y())) continue;
+      // A surface the scan would see from its other side (a thin wall seen from the corridor
+      // and from the room) is not what the scan saw.
+      const Eigen::Vector2d& f = node.facing[i];
+      if (facing && Eigen::Vector2d(c * f.x() - sn * f.y(), sn * f.x() + c * f.y()).dot(sensor - q) < 0.0) continue;
+      if (!OnTeammate(q, bodies)) points.push_back(q);
     }
   }
   return points;
+}
+
+std::optional<Mapper::Segment> Mapper::RobotAt(int robot_id, double stamp_s) const {
+  const auto& times = by_stamp_[static_cast<size_t>(robot_id)];
+  if (times.empty()) {
+    const Eigen::Vector2d start = starts_[static_cast<size_t>(robot_id)].translation();
+    return Segment{start, start};
+  }
+  const auto after = times.upper_bound(stamp_s);  // first keyframe later than the stamp
+  if (after == times.begin()) {
+    // Before the first keyframe we have: at the start pose if that keyframe is the first.
+    const Node& first = nodes_[static_cast<size_t>(after->second)];
+    if (first.keyframe.seq != 0) return std::nullopt;
+    const Eigen::Vector2d p = EstimateOf(after->second).translation();
+    return Segment{p, p};
+  }
+  const auto before = std::prev(after);
+  const Pose2D& from = EstimateOf(before->second);
+  if (after != times.end()) return Segment{from.translation(), EstimateOf(after->second).translation()};
+  const double ahead = std::min(options_.teammate_max_speed_mps * std::max(0.0, stamp_s - before->first),
+                                options_.keyframes.min_travel_distance_m);
+  return Segment{from.translation(),
+                 from.translation() + ahead * Eigen::Vector2d(std::cos(from.theta), std::sin(from.theta))};
+}
+
+std::vector<Mapper::Segment> Mapper::TeammatesAt(int robot_id, double stamp_s) const {
+  std::vector<Segment> out;
+  if (options_.teammate_body_radius_m <= 0.0) return out;
+  for (int j = 0; j < teamSize(); ++j)
+    if (j != robot_id)
+      if (const auto s = RobotAt(j, stamp_s)) out.push_back(*s);
+  return out;
+}
+
+bool Mapper::OnTeammate(const Eigen::Vector2d& q, const std::vector<Segment>& bodies) const {
+  const double r2 = options_.teammate_body_radius_m * options_.teammate_body_radius_m;
+  for (const Segment& s : bodies) {
+    const Eigen::Vector2d d = s.b - s.a;
+    const double len2 = d.squaredNorm();
+    const double f = len2 > 0.0 ? std::clamp((q - s.a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    if ((q - (s.a + f * d)).squaredNorm() <= r2) return true;
+  }
+  return false;
+}
+
+std::vector<bool> Mapper::TeammateBeams(const Node& node, const Pose2D& pose) const {
+  const Keyframe& kf = node.keyframe;
+  const std::vector<Segment> bodies = TeammatesAt(kf.robot_id, kf.stamp_s);
+  if (bodies.empty()) return {};
+  std::vector<bool> out(kf.scan.ranges.size(), false);
+  bool any = false;
+  const Pose2D sensor = pose * kf.sensor_offset;
+  for (size_t k = 0; k < kf.scan.ranges.size(); ++k) {
+    const float r = kf.scan.ranges[k];
+    if (!std::isfinite(r)) continue;
+    const double a = sensor.theta + kf.scan.layout.angle_min_rad + k * kf.scan.layout.angle_increment_rad;
+    const Eigen::Vector2d q = sensor.translation() + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if (OnTeammate(q, bodies)) out[k] = any = true;
+  }
+  if (!any) return {};
+  return out;
+}
+
+std::vector<Eigen::Vector2d> Mapper::StaticPoints(const Node& node, const Pose2D& pose) const {
+  const std::vector<Segment> bodies = TeammatesAt(node.keyframe.robot_id, node.keyframe.stamp_s);
+  if (bodies.empty()) return node.points;
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(node.points.size());
+  for (const auto& p : node.points)
+    if (!OnTeammate(pose * p, bodies)) out.push_back(p);
+  return out;
 }
 
 Eigen::Matrix3d Mapper::OdometryInformation(const Pose2D& delta) const {
@@ -375,10 +477,33 @@ void Mapper::FrontEnd(int id) {
   neighbours.erase(std::remove(neighbours.begin(), neighbours.end(), id), neighbours.end());
   if (neighbours.empty()) return;
   const Pose2D prior = EstimateOf(id);
+  if (options_.local_team_keyframes > 0) {
+    // The nearest keyframes of the other robots, at most local_team_keyframes_per_robot each.
+    std::vector<std::pair<double, int>> near;
+    const double r2 = options_.local_team_radius_m * options_.local_team_radius_m;
+    for (int j = 0; j < static_cast<int>(nodes_.size()); ++j) {
+      if (j == id || nodes_[static_cast<size_t>(j)].keyframe.robot_id == r) continue;
+      const double d2 = (EstimateOf(j).translation() - prior.translation()).squaredNorm();
+      if (d2 <= r2) near.push_back({d2, j});
+    }
+    std::sort(near.begin(), near.end());
+    std::vector<int> per_robot(static_cast<size_t>(teamSize()), 0);
+    int taken = 0;
+    for (const auto& [d2, j] : near) {
+      if (taken >= options_.local_team_keyframes) break;
+      int& count = per_robot[static_cast<size_t>(nodes_[static_cast<size_t>(j)].keyframe.robot_id)];
+      if (count >= options_.local_team_keyframes_per_robot) continue;
+      ++count;
+      ++taken;
+      neighbours.push_back(j);
+    }
+  }
   const SearchWindow window{options_.local_search_window_m, options_.local_search_window_rad};
   const LikelihoodField field(options_.matcher, MapPoints(neighbours, node, prior, window),
                               window.linear_m + options_.matcher.field_max_distance_m);
-  const MatchResult m = matcher_.Match(field, node.points, prior, window);
+  const std::vector<Eigen::Vector2d> points = StaticPoints(node, prior);
+  teammate_points_ += node.points.size() - points.size();
+  const MatchResult m = matcher_.Match(field, points, prior, window);
   if (!m.success || m.score < options_.min_match_score) return;  // keep the odometry estimate
   // Plausibility: the match may not move the keyframe far from its odometry prediction.
   const auto& chain = chains_[static_cast<size_t>(r)];
@@ -433,7 +558,9 @@ void Mapper::LoopClosures(int id) {
     if (d2 < r2 && d2 < b.first) b = {d2, j};
   }
   std::sort(best.begin(), best.end());
+  if (best.front().second < 0) return;
   const SearchWindow window{options_.loop_search_window_m, options_.loop_search_window_rad};
+  const std::vector<Eigen::Vector2d> points = StaticPoints(node, estimate);
   for (int c = 0; c < options_.loop_max_candidates && c < teamSize(); ++c) {
     const int candidate = best[static_cast<size_t>(c)].second;
     if (candidate < 0) break;
@@ -451,7 +578,7 @@ void Mapper::LoopClosures(int id) {
     if (local.empty()) continue;
     const LikelihoodField field(options_.matcher, MapPoints(local, node, estimate, window),
                                 window.linear_m + options_.matcher.field_max_distance_m);
-    const MatchResult m = matcher_.Match(field, node.points, estimate, window);
+    const MatchResult m = matcher_.Match(field, points, estimate, window);
     if (!m.success || m.degenerate || m.score < options_.loop_min_score) continue;
     PendingClosure closure;
     closure.from_node = candidate;
@@ -577,13 +704,19 @@ void Mapper::FlushGrid() {
       const double moved = (now.translation() - n.rendered_pose.translation()).norm() +
                            std::abs(NormalizeAngle(now.theta - n.rendered_pose.theta)) * n.max_drawn_range_m;
       if (moved < options_.regrid_tolerance_m) continue;
-      grid_.Remove(n.keyframe.scan, n.keyframe.sensor_offset, n.rendered_pose);
       ++redrawn_keyframes_;
     }
-    grid_.Add(n.keyframe.scan, n.keyframe.sensor_offset, now);
-    n.rendered = true;
-    n.rendered_pose = now;
+    Draw(&n, now);
   }
+}
+
+void Mapper::Draw(Node* n, const Pose2D& pose) {
+  const Keyframe& kf = n->keyframe;
+  if (n->rendered) grid_.Remove(kf.scan, kf.sensor_offset, n->rendered_pose, n->rendered_teammates);
+  n->rendered_teammates = TeammateBeams(*n, pose);
+  grid_.Add(kf.scan, kf.sensor_offset, pose, n->rendered_teammates);
+  n->rendered = true;
+  n->rendered_pose = pose;
 }
 
 void Mapper::RebuildGrid() {
@@ -591,9 +724,8 @@ void Mapper::RebuildGrid() {
   ++map_revision_;
   grid_.Clear();
   for (Node& n : nodes_) {
-    n.rendered_pose = EstimateOf(n.graph_id);
-    grid_.Add(n.keyframe.scan, n.keyframe.sensor_offset, n.rendered_pose);
-    n.rendered = true;
+    n.rendered = false;
+    Draw(&n, EstimateOf(n.graph_id));
   }
 }
 
@@ -621,6 +753,7 @@ MapperStats Mapper::Stats() const {
   st.optimizations = optimizations_;
   st.full_optimizations = full_optimizations_;
   st.implausible_matches = implausible_matches_;
+  st.teammate_points = teammate_points_;
   return st;
 }
 

@@ -267,6 +267,8 @@ bool ReadParameters(const ros::NodeHandle& pnh, int* robot_id, std::vector<Pose2
         values[name] = static_cast<int>(v);
       } else if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
         values[name] = static_cast<double>(v);
+      } else if (v.getType() == XmlRpc::XmlRpcValue::TypeBoolean) {
+        values[name] = static_cast<bool>(v) ? 1.0 : 0.0;
       } else {
         problems->push_back("parameter '" + name + "' must be a number");
       }

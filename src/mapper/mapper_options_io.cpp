@@ -29,6 +29,7 @@ struct Ref {
   const char* name;
   double* real = nullptr;
   int* integer = nullptr;
+  bool* flag = nullptr;  // written 0 / 1
 };
 
 std::vector<Ref> Table(MapperOptions* o, MapperNodeOptions* n) {
@@ -40,6 +41,7 @@ std::vector<Ref> Table(MapperOptions* o, MapperNodeOptions* n) {
       {"max_free_range_m", &o->grid.max_free_range_m},
       {"grow_margin_m", &o->grid.grow_margin_m},
       {"max_extent_m", &o->grid.max_extent_m},
+      {"footprint_free_radius_m", &o->grid.footprint_free_radius_m},
       {"matcher_field_resolution_m", &o->matcher.field_resolution_m},
       {"matcher_field_max_distance_m", &o->matcher.field_max_distance_m},
       {"matcher_score_sigma_m", &o->matcher.score_sigma_m},
@@ -57,10 +59,16 @@ std::vector<Ref> Table(MapperOptions* o, MapperNodeOptions* n) {
       {"graph_function_tolerance", &o->graph.function_tolerance},
       {"local_map_keyframes", nullptr, &o->local_map_keyframes},
       {"local_search_window_m", &o->local_search_window_m},
+      {"local_team_keyframes", nullptr, &o->local_team_keyframes},
+      {"local_team_keyframes_per_robot", nullptr, &o->local_team_keyframes_per_robot},
+      {"local_team_radius_m", &o->local_team_radius_m},
       {"local_search_window_rad", &o->local_search_window_rad},
       {"match_max_range_m", &o->match_max_range_m},
+      {"match_seen_side_only", nullptr, nullptr, &o->match_seen_side_only},
       {"match_point_spacing_m", &o->match_point_spacing_m},
       {"min_match_score", &o->min_match_score},
+      {"teammate_body_radius_m", &o->teammate_body_radius_m},
+      {"teammate_max_speed_mps", &o->teammate_max_speed_mps},
       {"front_end_max_correction_m", &o->front_end_max_correction_m},
       {"front_end_max_correction_rad", &o->front_end_max_correction_rad},
       {"odom_sigma_xy_m", &o->odom_sigma_xy_m},
@@ -118,6 +126,11 @@ std::vector<std::string> SetMapperParameters(const std::map<std::string, double>
       problems.push_back("unknown parameter '" + name + "'");
     } else if (ref->real) {
       *ref->real = value;
+    } else if (ref->flag) {
+      if (value == 0.0 || value == 1.0)
+        *ref->flag = value == 1.0;
+      else
+        problems.push_back("parameter '" + name + "' must be 0 or 1");
     } else if (std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e9) {
       *ref->integer = static_cast<int>(value);
     } else {
@@ -140,7 +153,7 @@ std::map<std::string, double> GetMapperParameters(const MapperOptions& options,
   MapperOptions o = options;
   MapperNodeOptions n = node;
   std::map<std::string, double> values;
-  for (const Ref& r : Table(&o, &n)) values[r.name] = r.real ? *r.real : *r.integer;
+  for (const Ref& r : Table(&o, &n)) values[r.name] = r.real ? *r.real : r.flag ? (*r.flag ? 1.0 : 0.0) : *r.integer;
   return values;
 }
 

@@ -6,7 +6,8 @@
 // every other robot's mapper at once. Prints one JSON object:
 //  - per world and robot: distance driven, closest approach to a wall, trajectory RMSE of robot
 //    0's mapper (and of odometry alone) against the truth; map accuracy of robot 0's map (known
-//    cells that the ground truth agrees with, within one cell); keyframe time (the whole
+//    cells that the ground truth agrees with, within one cell; the wrong cells by kind; the
+//    accuracy of the same keyframes drawn at their true poses, the grid's own limit); keyframe time (the whole
 //    AddOwnScan/AddTeamKeyframe of a keyframe: front end, loop closures, optimisations);
 //    optimisation times; Map() times (every mapper asked every 2 s of sim time, as the node does:
 //    this is where the batched redraw of moved keyframes happens) and the redraw count;
@@ -162,6 +163,7 @@ struct RobotRun {
   std::mt19937_64 rng;
   std::vector<std::pair<uint32_t, Pose2D>> keyframe_truth;  // seq, true pose
   std::vector<Pose2D> keyframe_odom;
+  std::vector<mapper::Scan> keyframe_scans;  // as the mapper keeps them
 };
 
 mapper::Scan MakeScan(const sim::LaserModel& laser, std::vector<float> ranges) {
@@ -175,8 +177,10 @@ mapper::Scan MakeScan(const sim::LaserModel& laser, std::vector<float> ranges) {
   return scan;
 }
 
-double Accuracy(const OccupancyGrid& map, const OccupancyGrid& truth, long* known_cells) {
+double Accuracy(const OccupancyGrid& map, const OccupancyGrid& truth, long* known_cells,
+                long* wrong_occupied, long* wrong_free) {
   long known = 0, agree = 0;
+  *wrong_occupied = *wrong_free = 0;
   for (int i = 0; i < map.geometry.size(); ++i) {
     const int8_t v = map.cells[i];
     if (v == kUnknown) continue;
@@ -189,6 +193,7 @@ double Accuracy(const OccupancyGrid& map, const OccupancyGrid& truth, long* know
             truth.at(c.x() + dx, c.y() + dy) == (v == kOccupied ? kOccupied : kFree))
           ok = true;
     if (ok) ++agree;
+    else ++*(v == kOccupied ? wrong_occupied : wrong_free);
   }
   *known_cells = known;
   return known ? static_cast<double>(agree) / known : 0.0;
@@ -253,7 +258,7 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
     const auto route = RandomRoute(world.grid, clearance, starts[i], length_m, &route_rng);
     // 10 Hz at 0.5 m/s and 60 deg/s.
     RobotRun run{Follow(route, starts[i]), sim::Odometry(world.robots[i].odometry_noise),
-                 MakeRandomStream(seed, world_name + "/robot_" + std::to_string(i)), {}, {}};
+                 MakeRandomStream(seed, world_name + "/robot_" + std::to_string(i)), {}, {}, {}};
     steps = std::max(steps, run.truth.size());
     runs.push_back(std::move(run));
   }
@@ -298,6 +303,7 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
         optimization_ms.add(mappers[i]->lastOptimizationSeconds() * 1e3);
       run.keyframe_truth.push_back({kf->seq, run.truth[k]});
       run.keyframe_odom.push_back(kf->odom_pose);
+      run.keyframe_scans.push_back(kf->scan);
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
         const uint32_t opt_j = mappers[j]->Stats().optimizations;
@@ -313,8 +319,18 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   mapper::Mapper& m0 = *mappers[0];
   m0.Optimize();
   const OccupancyGrid map = m0.Map();
-  long known = 0;
-  const double accuracy = Accuracy(map, world.grid, &known);
+  long known = 0, wrong_occupied = 0, wrong_free = 0;
+  const double accuracy = Accuracy(map, world.grid, &known, &wrong_occupied, &wrong_free);
+  // The same keyframes drawn at their true poses: the best the grid can do with these scans.
+  double true_pose_accuracy = 0.0;
+  {
+    mapper::GridBuilder truth_grid(options.grid);
+    for (int i = 0; i < n; ++i)
+      for (size_t k = 0; k < runs[i].keyframe_scans.size(); ++k)
+        truth_grid.Add(runs[i].keyframe_scans[k], world.robots[i].laser.mount, runs[i].keyframe_truth[k].second);
+    long k0 = 0, o0 = 0, f0 = 0;
+    true_pose_accuracy = Accuracy(truth_grid.ToOccupancyGrid(), world.grid, &k0, &o0, &f0);
+  }
   if (const char* dir = std::getenv("COOP_MAPPER_BENCH_IMAGES")) {
     std::vector<std::pair<Pose2D, Pose2D>> keyframes;
     for (int i = 0; i < n; ++i)
@@ -389,10 +405,10 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   std::snprintf(buf, sizeof buf,
                 "{\"world\": \"%s\", \"robots\": %s, \"ate_rmse_worst_m\": %.4f, \"ate_rmse_all_m\": %.4f, \"ate_rmse_all_aligned_m\": %.4f, "
                 "\"rigid_fit\": {\"x_m\": %.4f, \"y_m\": %.4f, \"theta_rad\": %.5f}, "
-                "\"map_accuracy\": %.5f, "
-                "\"map_known_cells\": %ld, \"total_keyframes\": %u, \"loop_closures\": %u, "
+                "\"map_accuracy\": %.5f, \"map_accuracy_at_true_poses\": %.5f, "
+                "\"map_known_cells\": %ld, \"map_wrong_occupied_cells\": %ld, \"map_wrong_free_cells\": %ld, \"total_keyframes\": %u, \"loop_closures\": %u, "
                 "\"optimizations\": %u, \"refused_scans\": %ld, ",
-                world_name.c_str(), robots.c_str(), worst_rmse, all_rmse, aligned_rmse, fit.x, fit.y, fit.theta, accuracy, known, st.total_keyframes,
+                world_name.c_str(), robots.c_str(), worst_rmse, all_rmse, aligned_rmse, fit.x, fit.y, fit.theta, accuracy, true_pose_accuracy, known, wrong_occupied, wrong_free, st.total_keyframes,
                 st.loop_closures, st.optimizations, refused_scans);
   std::string out = buf;
   std::snprintf(buf, sizeof buf,
@@ -539,19 +555,25 @@ std::string Machine() {
 }  // namespace
 
 // bench_mapper [route_m per robot (120)] [keyframes of the large graph (3000, 0: skip)]
-//              [--worlds=hospital,moon,parking] [mapper parameter=value ...] (config/mapper.yaml names)
+//              [--worlds=hospital,moon,parking] [--seed=1 (routes and noise of the worlds)]
+//              [mapper parameter=value ...] (config/mapper.yaml names)
 int main(int argc, char** argv) {
   const double length_m = argc > 1 ? std::atof(argv[1]) : 120.0;
   const int large = argc > 2 ? std::atoi(argv[2]) : 3000;
   std::vector<std::string> worlds{"hospital", "moon", "parking"};
   std::map<std::string, double> values;
   std::string overrides;
+  uint64_t seed = 1;
   for (int a = 3; a < argc; ++a) {
     const std::string arg = argv[a];
     const size_t eq = arg.find('=');
     if (eq == std::string::npos) {
       std::fprintf(stderr, "bench_mapper: '%s' is not name=value\n", arg.c_str());
       return 2;
+    }
+    if (arg.rfind("--seed=", 0) == 0) {
+      seed = std::strtoull(arg.c_str() + eq + 1, nullptr, 10);
+      continue;
     }
     if (arg.rfind("--worlds=", 0) == 0) {
       worlds.clear();
@@ -568,12 +590,12 @@ int main(int argc, char** argv) {
   for (const std::string& p : options.Validate()) problems.push_back(p);
   for (const std::string& p : problems) std::fprintf(stderr, "bench_mapper: %s\n", p.c_str());
   if (!problems.empty()) return 2;
-  std::printf("{\"benchmark\": \"mapper\", \"machine\": \"%s\", \"route_length_m_per_robot\": %.0f, "
+  std::printf("{\"benchmark\": \"mapper\", \"machine\": \"%s\", \"seed\": %lu, \"route_length_m_per_robot\": %.0f, "
               "\"parameter_overrides\": {%s}, \"worlds\": [",
-              Machine().c_str(), length_m, overrides.c_str());
+              Machine().c_str(), static_cast<unsigned long>(seed), length_m, overrides.c_str());
   bool first = true;
   for (const std::string& world : worlds) {
-    std::printf("%s%s", first ? "" : ", ", RunWorld(world, length_m, 1, options).c_str());
+    std::printf("%s%s", first ? "" : ", ", RunWorld(world, length_m, seed, options).c_str());
     std::fflush(stdout);
     first = false;
   }

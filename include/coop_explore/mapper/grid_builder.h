@@ -25,6 +25,10 @@ struct GridBuilderOptions {
   double grow_margin_m = 5.0;
   // Scans reaching beyond this from the map origin are clipped (protects memory on bad poses).
   double max_extent_m = 250.0;
+  // The robot's own footprint at each scan's pose is known free space (no laser sees under a
+  // robot): the cells within this radius of base_link count a miss for the scan, except those its
+  // beams end in. The Pioneer 3-AT's half width (0.25 m); 0 = off.
+  double footprint_free_radius_m = 0.25;
 
   std::vector<std::string> Validate() const;
 };
@@ -39,13 +43,19 @@ class GridBuilder {
  public:
   explicit GridBuilder(const GridBuilderOptions& options) : options_(options) {}
 
-  // Adds (+1) or removes (-1) the scan taken by a robot at `base_pose` (base_link in map).
-  // Removing a scan that was not added with the same pose corrupts the counts (caller's duty).
-  void Add(const Scan& scan, const Pose2D& sensor_offset, const Pose2D& base_pose) {
-    Render(scan, sensor_offset, base_pose, +1);
+  // Adds (+1) or removes (-1) the scan taken by a robot at `base_pose` (base_link in map), with
+  // its footprint (footprint_free_radius_m). A beam k with not_obstacle[k] set (a return from
+  // something that moves: another robot) traces free space up to its return, but its end cell
+  // counts no hit; an empty `not_obstacle` marks none, otherwise it has one entry per beam.
+  // Removing a scan that was not added with the same pose and `not_obstacle` corrupts the counts
+  // (caller's duty).
+  void Add(const Scan& scan, const Pose2D& sensor_offset, const Pose2D& base_pose,
+           const std::vector<bool>& not_obstacle = {}) {
+    Render(scan, sensor_offset, base_pose, not_obstacle, +1);
   }
-  void Remove(const Scan& scan, const Pose2D& sensor_offset, const Pose2D& base_pose) {
-    Render(scan, sensor_offset, base_pose, -1);
+  void Remove(const Scan& scan, const Pose2D& sensor_offset, const Pose2D& base_pose,
+              const std::vector<bool>& not_obstacle = {}) {
+    Render(scan, sensor_offset, base_pose, not_obstacle, -1);
   }
   void Clear();
 
@@ -58,7 +68,8 @@ class GridBuilder {
   size_t memoryBytes() const;
 
  private:
-  void Render(const Scan& scan, const Pose2D& sensor_offset, const Pose2D& base_pose, int sign);
+  void Render(const Scan& scan, const Pose2D& sensor_offset, const Pose2D& base_pose,
+              const std::vector<bool>& not_obstacle, int sign);
   void EnsureContains(const Eigen::Vector2i& min_cell, const Eigen::Vector2i& max_cell);
   int LocalIndex(int gx, int gy) const { return (gy - min_.y()) * width_ + (gx - min_.x()); }
 

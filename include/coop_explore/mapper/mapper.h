@@ -31,11 +31,33 @@ struct MapperOptions {
   // Front end: a new keyframe is matched against this many neighbouring keyframes (by seq) of
   // its robot, within `search_window` of its odometry / sender estimate.
   int local_map_keyframes = 8;
+  // ... and against up to this many keyframes of the other robots (nearest first, at most
+  // local_team_keyframes_per_robot of each) whose estimates are within local_team_radius_m of its
+  // own: a robot whose view is blocked by teammates (robots start packed together and often
+  // travel in a queue) sees too little on its own, while the robots ahead see the same walls.
+  int local_team_keyframes = 8;
+  int local_team_keyframes_per_robot = 2;
+  double local_team_radius_m = 3.0;
   double local_search_window_m = 0.3;
   double local_search_window_rad = 0.2;
+  // Matching uses only the map points whose surface faces the scan's sensor (each point's normal
+  // points to the side it was seen from): the far face of a thin wall, seen from the other side,
+  // is 10 cm from the near face and would pull the match through the wall.
+  bool match_seen_side_only = true;
   // Points used for matching: returns closer than this, thinned to this spacing.
   double match_max_range_m = 20.0;
   double match_point_spacing_m = 0.1;
+  // Teammates in the scans: a return within teammate_body_radius_m of where another robot was
+  // when the scan was taken is left out of matching (scan points and map points alike): robots
+  // move, and matching their bodies biases the match, most in corridors, where teammates are the
+  // only features along the way. Where a robot was at a time comes from its keyframes (current
+  // estimates): between the two that bracket the time it was on the segment joining them; past
+  // its newest keyframe it is at most teammate_max_speed_mps x the time since (and at most
+  // min_travel_distance_m) ahead along that keyframe's heading; before its first keyframe, at its
+  // start pose. The radius covers the body seen from any side (the Pioneer 3-AT's half diagonal,
+  // 0.40 m) and the estimates' error. 0 = off.
+  double teammate_body_radius_m = 0.45;
+  double teammate_max_speed_mps = 0.75;
   // A front-end match below this score keeps the odometry estimate.
   double min_match_score = 0.35;
   // A front-end match that moves the keyframe further than this from where its robot's previous
@@ -137,6 +159,9 @@ struct MapperStats {
   uint32_t rejected_loop_closures = 0;
   uint32_t optimizations = 0;
   uint32_t full_optimizations = 0;  // of the whole graph (the others: of a region, see region_radius_m)
+  // Matching points left out as returns from teammates' bodies (teammate_body_radius_m), counted
+  // over the scans' own points at their front-end match.
+  uint64_t teammate_points = 0;
   // Front-end matches refused as implausible (front_end_max_correction_*).
   uint32_t implausible_matches = 0;
   // Gaps in the senders' seq: (robot, first missing seq of a gap), ascending.
@@ -188,6 +213,12 @@ class Mapper {
   // The estimate of a keyframe, if it is in the graph.
   std::optional<Pose2D> KeyframePose(int robot_id, uint32_t seq) const;
 
+  // True if a return at `point` (map) in a scan that robot `robot_id` took at `stamp_s` lands on
+  // another robot's body (see teammate_body_radius_m), with the keyframes in the graph now.
+  bool OnTeammateBody(int robot_id, double stamp_s, const Eigen::Vector2d& point) const {
+    return OnTeammate(point, TeammatesAt(robot_id, stamp_s));
+  }
+
   int robotId() const { return robot_id_; }
   int teamSize() const { return static_cast<int>(starts_.size()); }
   const MapperOptions& options() const { return options_; }
@@ -222,11 +253,13 @@ class Mapper {
   struct Node {
     Keyframe keyframe;
     std::vector<Eigen::Vector2d> points;   // for matching, base_link
+    std::vector<Eigen::Vector2d> facing;   // per point: unit normal of its surface towards the sensor
     double max_point_range_m = 0.0;
     double max_drawn_range_m = 0.0;        // longest beam the grid draws (returns and no-returns)
     int graph_id = -1;
     bool rendered = false;
     Pose2D rendered_pose;
+    std::vector<bool> rendered_teammates;  // beams drawn as not obstacles (teammates' bodies)
   };
   struct PendingClosure {
     int from_node;
@@ -237,6 +270,23 @@ class Mapper {
     int created_at;     // keyframe count
   };
 
+  // Where robot `robot_id` was at `stamp_s`: a segment its centre was on (a == b: a point).
+  struct Segment {
+    Eigen::Vector2d a, b;
+  };
+  std::optional<Segment> RobotAt(int robot_id, double stamp_s) const;
+  // The segments of every robot but `robot_id` at `stamp_s` (empty when the filter is off).
+  std::vector<Segment> TeammatesAt(int robot_id, double stamp_s) const;
+  // True if the map point `q` is on a teammate's body (within teammate_body_radius_m of one of
+  // `bodies`).
+  bool OnTeammate(const Eigen::Vector2d& q, const std::vector<Segment>& bodies) const;
+  // The node's matching points (base_link) without those that land on a teammate's body when the
+  // node is at `pose`.
+  std::vector<Eigen::Vector2d> StaticPoints(const Node& node, const Pose2D& pose) const;
+  // Per beam of the node's scan: its return lands on a teammate's body at `pose` (empty: none).
+  std::vector<bool> TeammateBeams(const Node& node, const Pose2D& pose) const;
+  // Draws the node into the grid at `pose` (after removing it where it was drawn, if it was).
+  void Draw(Node* node, const Pose2D& pose);
   int Insert(Keyframe keyframe);
   std::vector<int> ChainNeighbours(int robot_id, uint32_t seq, int count) const;
   // The matching points of `nodes` in map, those that a match of `scan` around `prior` within
@@ -262,6 +312,7 @@ class Mapper {
   GridBuilder grid_;
   std::vector<Node> nodes_;                        // index = graph id
   std::vector<std::map<uint32_t, int>> chains_;    // per robot: seq -> node
+  std::vector<std::multimap<double, int>> by_stamp_;  // per robot: stamp -> node
   std::vector<std::optional<ScanLayout>> layouts_; // per robot: first layout seen
   std::vector<int> prior_node_;                    // per robot: node with a gap prior, or -1
   std::map<std::pair<int, uint32_t>, int> odom_edges_;  // (robot, lower seq) -> edge id
@@ -274,6 +325,7 @@ class Mapper {
   bool grid_stale_ = false;
   uint64_t redrawn_keyframes_ = 0;
   uint32_t implausible_matches_ = 0;
+  uint64_t teammate_points_ = 0;
   uint64_t map_revision_ = 0;
   uint32_t loop_closures_ = 0;
   uint32_t rejected_loop_closures_ = 0;
