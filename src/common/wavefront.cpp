@@ -9,6 +9,9 @@ namespace {
 // The prepared grid: a passable cell holds its clamped penalty, with kBorderFlag set on the grid
 // border (the only cells whose neighbours need a bounds check).
 constexpr uint16_t kBorderFlag = 0x4000;
+// Set on the settle_cells not yet settled while a wave runs (the wave reads the cell's entry
+// anyway), cleared again before compute() returns.
+constexpr uint16_t kSettleFlag = 0x2000;
 constexpr uint16_t kPenaltyMask = 0x03ff;  // kMaxPenalty < 1024
 static_assert(kMaxPenalty <= kPenaltyMask, "clamped penalties must fit the mask");
 // Buckets of kStraightStep: no step is cheaper, so a bucket's cells cannot improve each other.
@@ -55,19 +58,47 @@ void Wavefront::setGrid(const GridGeometry& geometry, const std::vector<uint16_t
     mark(static_cast<size_t>(y) * width);
     mark(static_cast<size_t>(y) * width + width - 1);
   }
-  if (settle_mark_.size() != n) settle_mark_.assign(n, 0);
 }
 
 void Wavefront::compute(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
                         WavefrontResult* result) {
+  run(sources, options, result, false);
+}
+
+void Wavefront::recompute(const std::vector<WavefrontSource>& sources,
+                          const WavefrontOptions& options, WavefrontResult* result) {
+  run(sources, options, result, true);
+}
+
+void Wavefront::run(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
+                    WavefrontResult* result, bool incremental) {
   const size_t n = graph_.size();
+  // Incremental: every entry but those of the previous wave's settled cells already reads
+  // kUnreached / -1 (the early-stop clean-up resets the tentative ones).
+  const bool reuse = incremental && !result->settled.empty() && result->geometry == geometry_ &&
+                     result->cost.size() == n;
+  const auto reset = [&](auto& values, auto unset) {
+    if (reuse && values.size() == n) {
+      for (const int cell : result->settled) values[static_cast<size_t>(cell)] = unset;
+    } else {
+      values.assign(n, unset);
+    }
+  };
   result->geometry = geometry_;
-  result->cost.assign(n, kUnreached);
+  reset(result->cost, kUnreached);
   if (options.record_parents)
-    result->parent.assign(n, -1);
+    reset(result->parent, -1);
   else
     result->parent.clear();
+  // Labels: reset below where they are used (several sources, or one with record_labels).
+  if (reuse && result->label.size() == n)
+    for (const int cell : result->settled) result->label[static_cast<size_t>(cell)] = -1;
+  else
+    result->label.clear();
   result->order.clear();
+  result->settled.clear();
+  settled_ = incremental ? &result->settled : nullptr;
+  settled_cap_ = n / 4;
 
   starts_.clear();
   for (size_t i = 0; i < sources.size(); ++i) {
@@ -79,10 +110,7 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
   }
   const bool multi = starts_.size() > 1;
   // Several sources: `label` tracks the owners while running. One source: filled at the end.
-  if (multi)
-    result->label.assign(n, -1);
-  else
-    result->label.clear();
+  if ((multi || options.record_labels) && result->label.size() != n) result->label.assign(n, -1);
   if (!starts_.empty()) {
     std::sort(starts_.begin(), starts_.end(), [](const Start& a, const Start& b) {
       return a.cost != b.cost ? a.cost < b.cost : a.position < b.position;
@@ -90,8 +118,8 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
     settle_remaining_ = 0;
     for (const int cell : options.settle_cells)
       if (cell >= 0 && static_cast<size_t>(cell) < n && graph_[cell] != kBlocked &&
-          !settle_mark_[cell]) {
-        settle_mark_[cell] = 1;
+          !(graph_[cell] & kSettleFlag)) {
+        graph_[cell] |= kSettleFlag;
         ++settle_remaining_;
       }
     bounds_.clear();
@@ -100,7 +128,8 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
       assert(options.settle_bounds.size() == options.settle_cells.size());
       for (size_t k = 0; k < options.settle_cells.size(); ++k) {
         const int cell = options.settle_cells[k];
-        if (cell >= 0 && static_cast<size_t>(cell) < n && settle_mark_[cell])
+        if (cell >= 0 && static_cast<size_t>(cell) < n && graph_[cell] != kBlocked &&
+            (graph_[cell] & kSettleFlag))
           bounds_.emplace_back(options.settle_bounds[k], cell);
       }
       // A cell listed twice is waited for up to the larger of its bounds.
@@ -118,23 +147,33 @@ void Wavefront::compute(const std::vector<WavefrontSource>& sources, const Wavef
     else
       options.record_parents ? run<false, true>(options, result) : run<false, false>(options, result);
     for (const int cell : options.settle_cells)
-      if (cell >= 0 && static_cast<size_t>(cell) < n) settle_mark_[cell] = 0;
+      if (cell >= 0 && static_cast<size_t>(cell) < n && graph_[cell] != kBlocked)
+        graph_[cell] &= static_cast<uint16_t>(~kSettleFlag);
   }
 
-  if (multi) {  // the wave ran on source positions: back to the sources' labels
-    if (options.record_labels) {
-      for (int32_t& l : result->label)
-        if (l >= 0) l = sources[static_cast<size_t>(l)].label;
-    } else {
-      result->label.clear();
-    }
-  } else if (options.record_labels) {  // one source: its label wherever it arrived
-    const int32_t l = starts_.empty() ? -1 : starts_.front().label;
-    result->label.resize(n);
-    const uint32_t* const cost = result->cost.data();
+  // Whether result->settled lists every settled cell (recompute(), unless the wave grew large).
+  const bool listed = settled_ != nullptr;
+  if (!options.record_labels) {
+    result->label.clear();
+  } else if (multi) {  // the wave ran on source positions: back to the sources' labels
+    const auto relabel = [&](int32_t& l) {
+      if (l >= 0) l = sources[static_cast<size_t>(l)].label;
+    };
+    if (listed)
+      for (const int cell : result->settled) relabel(result->label[static_cast<size_t>(cell)]);
+    else
+      for (int32_t& l : result->label) relabel(l);
+  } else if (!starts_.empty()) {  // one source: its label wherever it arrived
+    const int32_t l = starts_.front().label;
     int32_t* const label = result->label.data();
-    for (size_t i = 0; i < n; ++i) label[i] = cost[i] != kUnreached ? l : -1;
+    if (listed) {
+      for (const int cell : result->settled) label[cell] = l;
+    } else {
+      const uint32_t* const cost = result->cost.data();
+      for (size_t i = 0; i < n; ++i) label[i] = cost[i] != kUnreached ? l : -1;
+    }
   }
+  settled_ = nullptr;
 }
 
 void Wavefront::sortBucket(uint32_t base, Entry* begin, size_t m) {
@@ -172,8 +211,8 @@ void Wavefront::passBounds(uint64_t base) {
   // costs more than its bound, so the wave need not wait for it.
   for (; next_bound_ < bounds_.size() && bounds_[next_bound_].first < base; ++next_bound_) {
     const int cell = bounds_[next_bound_].second;
-    if (settle_mark_[cell]) {
-      settle_mark_[cell] = 0;
+    if (graph_[cell] & kSettleFlag) {
+      graph_[cell] &= static_cast<uint16_t>(~kSettleFlag);
       --settle_remaining_;
     }
   }
@@ -315,9 +354,18 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
         continue;
       }
       if (order != nullptr) order->push_back(c);
+      if (settled_ != nullptr) {
+        // A wave that settles a good part of the grid is cheaper to reset in one pass.
+        if (settled_->size() < settled_cap_) {
+          settled_->push_back(c);
+        } else {
+          settled_->clear();
+          settled_ = nullptr;
+        }
+      }
       if (c == stop_cell) stop = true;
-      if (settle_remaining_ > 0 && settle_mark_[c]) {
-        settle_mark_[c] = 0;
+      if (graph[c] & kSettleFlag) {  // a settle cell (never a blocked one)
+        graph_[c] &= static_cast<uint16_t>(~kSettleFlag);
         if (--settle_remaining_ == 0) stop = true;
       }
       const uint32_t here = e.cost;

@@ -82,6 +82,10 @@ struct WavefrontResult {
   std::vector<int32_t> parent;  // predecessor cell, -1 at sources (empty if not recorded)
   std::vector<int> order;       // settled cells by increasing cost, equal cost by increasing
                                 // index (empty if not recorded)
+  // The settled cells in the order the wave settled them, filled by Wavefront::recompute() only
+  // (empty after compute(), and when the wave settled over a quarter of the grid: one pass over
+  // the grid is then cheaper): what the next recompute() into this result resets.
+  std::vector<int> settled;
 
   bool reached(int cell) const { return cost[static_cast<size_t>(cell)] != kUnreached; }
   // Travel distance in metres along the grid with penalties removed is not stored; this converts
@@ -117,6 +121,13 @@ class Wavefront {
   // overwritten, their capacity reused).
   void compute(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
                WavefrontResult* result);
+  // The same result as compute(), for waves that stop early on a large grid: when *result holds
+  // the last recompute() into it on a grid of the same geometry, only the cells that wave settled
+  // are reset (result->settled, if it settled under a quarter of the grid), not the whole grid,
+  // and labels are mapped at the settled cells only, so a small wave costs what it settles. Precondition (unchecked): nothing but recompute()
+  // wrote into *result since its last recompute() (any other writer: call compute() first).
+  void recompute(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
+                 WavefrontResult* result);
 
   // Sets (*reachable)[i] = 1 for every cell a wave from `cell` reaches with no bound and 0 for
   // all others (resized to the grid), and returns their count: the passable cells 4-connected
@@ -132,11 +143,14 @@ class Wavefront {
   };
   // Sorts one bucket's entries (costs in [base, base + kStraightStep)) by cost, then cell.
   void sortBucket(uint32_t base, Entry* begin, size_t count);
+  void run(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
+           WavefrontResult* result, bool incremental);
   template <bool kMulti, bool kParents>
   void run(const WavefrontOptions& options, WavefrontResult* result);
 
   GridGeometry geometry_;
-  // Per cell: the clamped penalty (0..kMaxPenalty), | kBorderFlag on the grid border, or kBlocked.
+  // Per cell: the clamped penalty (0..kMaxPenalty), | kBorderFlag on the grid border, | a flag on
+  // settle cells while a wave runs, or kBlocked.
   std::vector<uint16_t> graph_;
   std::array<uint32_t, 1024> straight_cost_{};
   std::array<uint32_t, 1024> diagonal_cost_{};
@@ -144,7 +158,6 @@ class Wavefront {
   std::vector<uint32_t> ring_size_;       // entries in use per bucket
   std::vector<Entry> sorted_;     // sortBucket's scratch
   std::vector<uint32_t> count_;   // sortBucket's scratch
-  std::vector<uint8_t> settle_mark_;  // 1 on settle_cells not yet settled (all 0 between runs)
   int settle_remaining_ = 0;
   // settle_bounds as (bound, cell), by increasing bound; next_bound_ the first not yet passed.
   std::vector<std::pair<uint32_t, int32_t>> bounds_;
@@ -153,6 +166,8 @@ class Wavefront {
   void passBounds(uint64_t base);
   std::vector<int32_t> fill_stack_;  // markReachable's seeds
   bool stop_at_once_ = false;
+  std::vector<int>* settled_ = nullptr;  // recompute(): where run<> lists the settled cells
+  size_t settled_cap_ = 0;  // beyond this many the list is dropped (a full reset is cheaper)
   // Sources after validation: (initial cost, position in the sources list, cell, label).
   struct Start {
     uint32_t cost;

@@ -18,7 +18,8 @@ void Wave(Wavefront* wavefront, const std::vector<WavefrontSource>& sources,
   options.max_cost = max_cost;
   options.settle_cells = settle_cells;
   options.settle_bounds = settle_bounds;
-  wavefront->compute(sources, options, result);
+  // Only these waves write into the workspace's results: each resets what the last one settled.
+  wavefront->recompute(sources, options, result);
 }
 
 // Each flattened frontier cell's value in a per-grid-cell array.

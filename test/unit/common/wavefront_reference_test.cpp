@@ -271,6 +271,56 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
   EXPECT_GT(cut_by_bounds, 50);  // settle_bounds did stop waves early
 }
 
+// recompute() into one result, wave after wave (early stops, labels, parents on and off, grids
+// of several sizes), gives what compute() gives into a fresh result each time.
+TEST(WavefrontReference, RecomputeEqualsComputeWaveAfterWave) {
+  std::mt19937 rng(15);
+  Wavefront incremental, fresh;
+  WavefrontResult reused;
+  int resets_by_cell = 0;
+  for (int grid = 0; grid < 40; ++grid) {
+    const GridGeometry g = RandomGeometry(rng);
+    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
+    incremental.setGrid(g, penalty);
+    fresh.setGrid(g, penalty);
+    std::uniform_int_distribution<int> cell(0, g.size() - 1);
+    for (int wave = 0; wave < 8; ++wave) {
+      const std::vector<WavefrontSource> sources = RandomSources(g, rng);
+      WavefrontOptions o;
+      o.record_parents = rng() % 2 == 0;
+      o.record_order = rng() % 2 == 0;
+      o.record_labels = rng() % 3 != 0;
+      if (rng() % 2 == 0) o.max_cost = std::uniform_int_distribution<uint32_t>(0, 20000)(rng);
+      if (rng() % 2 == 0)
+        for (int k = 0; k < 3; ++k) {
+          o.settle_cells.push_back(cell(rng));
+          o.settle_bounds.push_back(std::uniform_int_distribution<uint32_t>(0, 20000)(rng));
+        }
+      resets_by_cell += !reused.settled.empty() && reused.cost.size() == static_cast<size_t>(g.size());
+      incremental.recompute(sources, o, &reused);
+      WavefrontResult expected;
+      fresh.compute(sources, o, &expected);
+      const std::string what = "grid " + std::to_string(grid) + " wave " + std::to_string(wave);
+      ASSERT_EQ(reused.cost, expected.cost) << what;
+      ASSERT_EQ(reused.label, expected.label) << what;
+      ASSERT_EQ(reused.parent, expected.parent) << what;
+      ASSERT_EQ(reused.order, expected.order) << what;
+      std::vector<int> settled = reused.settled;
+      std::sort(settled.begin(), settled.end());
+      std::vector<int> reached;
+      for (int i = 0; i < g.size(); ++i)
+        if (expected.reached(i)) reached.push_back(i);
+      // Listed: every settled cell; not listed: more than a quarter of the grid (or none).
+      if (!settled.empty()) {
+        ASSERT_EQ(settled, reached) << what;
+      } else {
+        ASSERT_TRUE(reached.empty() || reached.size() > static_cast<size_t>(g.size()) / 4) << what;
+      }
+    }
+  }
+  EXPECT_GT(resets_by_cell, 50);  // of 320 waves: the others reset the whole grid
+}
+
 // markReachable marks exactly the cells a full wave reaches.
 TEST(WavefrontReference, MarkReachableIsWhatTheWaveReaches) {
   std::mt19937 rng(14);
