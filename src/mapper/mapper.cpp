@@ -416,15 +416,41 @@ std::vector<bool> Mapper::TeammateBeams(const Node& node, const Pose2D& pose) co
   const Keyframe& kf = node.keyframe;
   const std::vector<Segment> bodies = TeammatesAt(kf.robot_id, kf.stamp_s);
   if (bodies.empty()) return {};
-  std::vector<bool> out(kf.scan.ranges.size(), false);
-  bool any = false;
   const Pose2D sensor = pose * kf.sensor_offset;
-  for (size_t k = 0; k < kf.scan.ranges.size(); ++k) {
-    const float r = kf.scan.ranges[k];
-    if (!std::isfinite(r)) continue;
-    const double a = sensor.theta + kf.scan.layout.angle_min_rad + k * kf.scan.layout.angle_increment_rad;
+  const ScanLayout& layout = kf.scan.layout;
+  const int beams = static_cast<int>(kf.scan.ranges.size());
+  // Only the beams towards a body within the scan's reach can end on it: those within the angle
+  // that the body's bounding circle subtends at the sensor.
+  std::vector<bool> candidate(static_cast<size_t>(beams), false);
+  bool any_candidate = false;
+  for (const Segment& body : bodies) {
+    const Eigen::Vector2d centre = 0.5 * (body.a + body.b);
+    const double radius = 0.5 * (body.b - body.a).norm() + options_.teammate_body_radius_m;
+    const Eigen::Vector2d to = centre - sensor.translation();
+    const double d = to.norm();
+    if (d - radius > node.max_drawn_range_m) continue;
+    if (d <= radius) {
+      std::fill(candidate.begin(), candidate.end(), true);
+      any_candidate = true;
+      break;
+    }
+    const double half = std::asin(radius / d);
+    const double mid = NormalizeAngle(std::atan2(to.y(), to.x()) - sensor.theta) - layout.angle_min_rad;
+    for (double turn : {-2.0 * M_PI, 0.0, 2.0 * M_PI}) {  // a scan may cover the full circle
+      const int first = std::max(0, static_cast<int>(std::floor((mid + turn - half) / layout.angle_increment_rad)));
+      const int last = std::min(beams - 1, static_cast<int>(std::ceil((mid + turn + half) / layout.angle_increment_rad)));
+      for (int k = first; k <= last; ++k) candidate[static_cast<size_t>(k)] = any_candidate = true;
+    }
+  }
+  if (!any_candidate) return {};
+  std::vector<bool> out(static_cast<size_t>(beams), false);
+  bool any = false;
+  for (int k = 0; k < beams; ++k) {
+    const float r = kf.scan.ranges[static_cast<size_t>(k)];
+    if (!candidate[static_cast<size_t>(k)] || !std::isfinite(r)) continue;
+    const double a = sensor.theta + layout.angle_min_rad + k * layout.angle_increment_rad;
     const Eigen::Vector2d q = sensor.translation() + r * Eigen::Vector2d(std::cos(a), std::sin(a));
-    if (OnTeammate(q, bodies)) out[k] = any = true;
+    if (OnTeammate(q, bodies)) out[static_cast<size_t>(k)] = any = true;
   }
   if (!any) return {};
   return out;

@@ -101,6 +101,57 @@ TEST_F(GridBuilderTest, NoReturnBeamsClearFreeSpaceWithoutEndpoints) {
   EXPECT_EQ(At(grid, {-1.0, 0.0}), kUnknown);  // behind the laser
 }
 
+TEST_F(GridBuilderTest, TheFootprintUnderTheKeyframePoseIsFreeUnlessTheScanEndsThere) {
+  const testing::World room = testing::Room();
+  const Pose2D pose{5, 4, 0};  // laser 0.2 m ahead of base_link, looking along +x
+  Scan scan = testing::SimulateScan(room, pose, laser_);
+  scan.layout.range_min_m = 0.01;
+  scan.ranges[360] = 0.03f;  // straight ahead: something 0.23 m in front of base_link
+  GridBuilderOptions off = options_;
+  off.footprint_free_radius_m = 0.0;
+  GridBuilder without(off), with(options_);
+  without.Add(scan, laser_, pose);
+  with.Add(scan, laser_, pose);
+  const OccupancyGrid a = without.ToOccupancyGrid(), b = with.ToOccupancyGrid();
+  // Behind the laser no beam passes: unknown without the footprint, free with it.
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(5.0, 4.0), Eigen::Vector2d(4.82, 4.0),
+                                  Eigen::Vector2d(5.0, 3.82), Eigen::Vector2d(4.9, 4.15)}) {
+    EXPECT_EQ(At(a, p), kUnknown) << p.transpose();
+    EXPECT_EQ(At(b, p), kFree) << p.transpose();
+  }
+  EXPECT_EQ(At(b, {4.7, 4.0}), kUnknown);  // beyond the radius
+  int hits = 0, misses = 0;
+  with.Counts({5.23, 4.0}, &hits, &misses);  // the scan's own return inside the footprint wins
+  EXPECT_EQ(hits, 1);
+  EXPECT_EQ(misses, 0);
+  // Removal takes the footprint away too.
+  with.Remove(scan, laser_, pose);
+  with.Counts({4.9, 4.0}, &hits, &misses);
+  EXPECT_EQ(hits + misses, 0);
+}
+
+TEST_F(GridBuilderTest, ReturnsMarkedAsNotObstaclesClearUpToThemWithoutAHit) {
+  const testing::World room = testing::Room();
+  const Pose2D pose{5, 4, 0};
+  const Scan scan = testing::SimulateScan(room, pose, laser_);
+  std::vector<bool> moving(scan.ranges.size(), false);
+  for (int k = 340; k <= 380; ++k) moving[static_cast<size_t>(k)] = true;  // the beams around +x
+  GridBuilder builder(options_);
+  builder.Add(scan, laser_, pose, moving);
+  const OccupancyGrid grid = builder.ToOccupancyGrid();
+  EXPECT_EQ(At(grid, {9.5, 4.0}), kFree);      // the ray up to the return
+  int hits = 0, misses = 0;
+  builder.Counts({9.99, 4.0}, &hits, &misses);  // the return itself: no hit, no miss
+  EXPECT_EQ(hits, 0);
+  builder.Counts({9.99, 2.0}, &hits, &misses);  // unmarked returns still are walls
+  EXPECT_GE(hits, 1);
+  builder.Remove(scan, laser_, pose, moving);
+  builder.Counts({9.5, 4.0}, &hits, &misses);
+  EXPECT_EQ(hits + misses, 0);
+  builder.Counts({9.99, 2.0}, &hits, &misses);
+  EXPECT_EQ(hits + misses, 0);
+}
+
 }  // namespace
 }  // namespace mapper
 }  // namespace coop_explore

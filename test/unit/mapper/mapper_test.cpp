@@ -1,6 +1,7 @@
 #include "coop_explore/mapper/mapper.h"
 
 #include <algorithm>
+#include <memory>
 #include <random>
 
 #include <gmock/gmock.h>
@@ -287,6 +288,88 @@ TEST_F(MapperTest, OptionsValidateListsEveryProblem) {
   bad.grid.resolution_m = 0;
   bad.loop_min_score = 2;
   EXPECT_EQ(bad.Validate().size(), 3u);
+}
+
+TEST_F(MapperTest, ReturnsOnATeammatesBodyAreKnownFromItsKeyframes) {
+  Mapper mapper(options_, 0, starts_);
+  // Robot 1 before any keyframe of it: at its start pose (1.5, 3.0).
+  EXPECT_TRUE(mapper.OnTeammateBody(0, 0.0, {1.8, 3.0}));
+  EXPECT_FALSE(mapper.OnTeammateBody(0, 0.0, {2.1, 3.0}));
+  // Robot 1's keyframes at 0 s (start) and 2 s (1 m further, heading +y).
+  auto keyframe = [&](uint32_t seq, double stamp_s, const Pose2D& odom) {
+    Keyframe kf;
+    kf.robot_id = 1;
+    kf.seq = seq;
+    kf.stamp_s = stamp_s;
+    kf.odom_pose = odom;
+    kf.slam_pose = starts_[1] * odom;
+    kf.sensor_offset = laser_;
+    kf.scan = testing::SimulateScan(world_, kf.slam_pose, laser_);
+    return kf;
+  };
+  ASSERT_EQ(mapper.AddTeamKeyframe(keyframe(0, 0.0, {})).outcome, KeyframeOutcome::kAdded);
+  ASSERT_EQ(mapper.AddTeamKeyframe(keyframe(1, 2.0, {1.0, 0.0, 0.0})).outcome, KeyframeOutcome::kAdded);
+  const Pose2D second = *mapper.KeyframePose(1, 1);
+  ASSERT_THAT(second, IsNearPose(Pose2D{1.5, 4.0, M_PI / 2}, 0.05));
+  // Between its keyframes: on the segment joining them.
+  EXPECT_TRUE(mapper.OnTeammateBody(0, 1.0, {1.9, 3.5}));
+  EXPECT_FALSE(mapper.OnTeammateBody(0, 1.0, {2.1, 3.5}));
+  // After its newest keyframe: at most teammate_max_speed_mps x 1 s ahead of it, along its heading.
+  EXPECT_TRUE(mapper.OnTeammateBody(0, 3.0, second * Eigen::Vector2d(0.75 + 0.4, 0.0)));
+  EXPECT_FALSE(mapper.OnTeammateBody(0, 3.0, second * Eigen::Vector2d(0.75 + 0.5, 0.0)));
+  EXPECT_FALSE(mapper.OnTeammateBody(0, 3.0, second * Eigen::Vector2d(0.0, 0.5)));
+  EXPECT_FALSE(mapper.OnTeammateBody(0, 30.0, second * Eigen::Vector2d(1.5, 0.0)));  // at most 1 m
+  // A robot's own body is not a teammate's; and the filter can be turned off.
+  EXPECT_FALSE(mapper.OnTeammateBody(1, 1.0, {1.5, 3.5}));
+  MapperOptions off = options_;
+  off.teammate_body_radius_m = 0.0;
+  EXPECT_FALSE(Mapper(off, 0, starts_).OnTeammateBody(0, 0.0, {1.5, 3.0}));
+}
+
+// Two robots over open ground: robot 0 drives 8 m along x at 0.5 m/s, passing robot 1, which
+// creeps along ahead of it, 1 m to the side, at 0.05 m/s: robot 0 sees nothing but its teammate.
+// Matching that body, which moved 0.1 m between robot 0's keyframes, pulls robot 0 back by as much
+// at every keyframe; left out, nothing is matched and robot 0 keeps its odometry.
+TEST_F(MapperTest, AMovingTeammateDoesNotPullTheMatch) {
+  const testing::World open_ground;
+  const std::vector<Pose2D> starts{{0.0, 0.0, 0.0}, {5.0, 1.0, 0.0}};
+  const int n = static_cast<int>(starts.size());
+  MapperOptions options = options_;
+  options.match_point_spacing_m = 0.02;  // enough points on the teammate to match it
+  auto drive = [&](const MapperOptions& options) {
+    std::vector<std::unique_ptr<Mapper>> mappers;
+    for (int i = 0; i < n; ++i) mappers.push_back(std::make_unique<Mapper>(options, i, starts));
+    std::vector<std::vector<Pose2D>> truth(n), odom(n);
+    std::mt19937_64 rng(7);
+    for (int i = 0; i < n; ++i) {
+      // Every 0.1 s: robot 0 at 0.5 m/s, robot 1 at 0.05 m/s.
+      const double step_m = i == 0 ? 0.05 : 0.005;
+      truth[i] = testing::Route({starts[i].translation(), starts[i].translation() + Eigen::Vector2d(160 * step_m, 0)},
+                                step_m, 0.1);
+      odom[i] = testing::NoisyOdometry(truth[i], 0.03, 0.05, &rng);
+    }
+    double worst = 0.0;
+    for (size_t t = 0; t < truth[0].size(); ++t)
+      for (int i = 0; i < n; ++i) {
+        if (!mappers[i]->WantsScan(odom[i][t])) continue;
+        testing::World seen = open_ground;
+        for (int j = 0; j < n; ++j)
+          if (j != i) testing::AddBody(&seen, truth[j][t]);
+        std::string problem;
+        const auto kf = mappers[i]->AddOwnScan(testing::SimulateScan(seen, truth[i][t], laser_, 0.01, &rng),
+                                               0.1 * t, odom[i][t], laser_, &problem);
+        if (!kf) continue;
+        for (int j = 0; j < n; ++j)
+          if (j != i) mappers[j]->AddTeamKeyframe(*kf);
+        if (i == 0) worst = std::max(worst, std::abs(kf->slam_pose.x - truth[0][t].x));
+      }
+    return worst;
+  };
+  const double filtered = drive(options);
+  EXPECT_LT(filtered, 0.1);
+  MapperOptions matching_teammates = options;
+  matching_teammates.teammate_body_radius_m = 0.0;
+  EXPECT_GT(drive(matching_teammates), 3.0 * filtered) << "the scene does not bias a matcher that uses the teammate";
 }
 
 }  // namespace

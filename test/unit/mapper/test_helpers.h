@@ -30,6 +30,15 @@ inline void AddBox(World* w, double x0, double y0, double x1, double y1) {
   w->push_back({{x0, y1}, {x0, y0}});
 }
 
+// A robot's body (Pioneer 3-AT: 0.626 x 0.505 m, centred on base_link) at `pose`.
+inline void AddBody(World* w, const Pose2D& pose, double length_m = 0.626, double width_m = 0.505) {
+  const Eigen::Vector2d c[4] = {pose * Eigen::Vector2d(length_m / 2, width_m / 2),
+                                pose * Eigen::Vector2d(-length_m / 2, width_m / 2),
+                                pose * Eigen::Vector2d(-length_m / 2, -width_m / 2),
+                                pose * Eigen::Vector2d(length_m / 2, -width_m / 2)};
+  for (int i = 0; i < 4; ++i) w->push_back({c[i], c[(i + 1) % 4]});
+}
+
 // A 10 x 8 m room (corner at the origin) with two boxes and a pillar: well constrained.
 inline World Room() {
   World w;
