@@ -98,7 +98,7 @@ void Wavefront::run(const std::vector<WavefrontSource>& sources, const Wavefront
   result->order.clear();
   result->settled.clear();
   settled_ = incremental ? &result->settled : nullptr;
-  settled_cap_ = n / 4;
+  settled_cap_ = std::max<size_t>(n / 16, 1024);
 
   starts_.clear();
   for (size_t i = 0; i < sources.size(); ++i) {

@@ -83,7 +83,7 @@ struct WavefrontResult {
   std::vector<int> order;       // settled cells by increasing cost, equal cost by increasing
                                 // index (empty if not recorded)
   // The settled cells in the order the wave settled them, filled by Wavefront::recompute() only
-  // (empty after compute(), and when the wave settled over a quarter of the grid: one pass over
+  // (empty after compute(), and when the wave settled over 1/16 of a large grid: one pass over
   // the grid is then cheaper): what the next recompute() into this result resets.
   std::vector<int> settled;
 
@@ -123,7 +123,7 @@ class Wavefront {
                WavefrontResult* result);
   // The same result as compute(), for waves that stop early on a large grid: when *result holds
   // the last recompute() into it on a grid of the same geometry, only the cells that wave settled
-  // are reset (result->settled, if it settled under a quarter of the grid), not the whole grid,
+  // are reset (result->settled, if it settled under 1/16 of a large grid), not the whole grid,
   // and labels are mapped at the settled cells only, so a small wave costs what it settles. Precondition (unchecked): nothing but recompute()
   // wrote into *result since its last recompute() (any other writer: call compute() first).
   void recompute(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,

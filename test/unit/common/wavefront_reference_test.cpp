@@ -310,11 +310,11 @@ TEST(WavefrontReference, RecomputeEqualsComputeWaveAfterWave) {
       std::vector<int> reached;
       for (int i = 0; i < g.size(); ++i)
         if (expected.reached(i)) reached.push_back(i);
-      // Listed: every settled cell; not listed: more than a quarter of the grid (or none).
+      // Listed: every settled cell; not listed: more than 1/16 of the grid (or none).
       if (!settled.empty()) {
         ASSERT_EQ(settled, reached) << what;
       } else {
-        ASSERT_TRUE(reached.empty() || reached.size() > static_cast<size_t>(g.size()) / 4) << what;
+        ASSERT_TRUE(reached.empty() || reached.size() > static_cast<size_t>(g.size()) / 16) << what;
       }
     }
   }
