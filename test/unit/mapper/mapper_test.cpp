@@ -372,6 +372,37 @@ TEST_F(MapperTest, AMovingTeammateDoesNotPullTheMatch) {
   EXPECT_GT(drive(matching_teammates), 3.0 * filtered) << "the scene does not bias a matcher that uses the teammate";
 }
 
+// A thin wall (0.1 m) between robot 0, driving along it, and robot 1, parked on the other side
+// facing it: robot 1's keyframe holds the wall's far face, 0.1 m beyond the near face robot 0
+// sees. Robot 0's odometry puts its next keyframe 6 cm towards the wall, nearer the far face than
+// the near one: matched against both faces it lands on the far one, through the wall; matched
+// only against surfaces that face its sensor, it stays on the near one.
+TEST_F(MapperTest, AThinWallsFarFaceDoesNotPullTheMatchThroughTheWall) {
+  testing::World wall;
+  testing::AddBox(&wall, -20.0, 1.0, 20.0, 1.1);
+  const std::vector<Pose2D> starts{{0.0, 0.4, 0.0}, {1.0, 1.7, -M_PI / 2}};
+  auto second_keyframe = [&](const MapperOptions& options) {
+    Mapper mapper(options, 0, starts);
+    Keyframe parked;
+    parked.robot_id = 1;
+    parked.stamp_s = 2.0;
+    parked.slam_pose = starts[1];
+    parked.sensor_offset = laser_;
+    parked.scan = testing::SimulateScan(wall, starts[1], laser_);
+    EXPECT_EQ(mapper.AddTeamKeyframe(parked).outcome, KeyframeOutcome::kAdded);
+    std::string problem;
+    EXPECT_TRUE(mapper.AddOwnScan(testing::SimulateScan(wall, starts[0], laser_), 0.0, Pose2D{}, laser_, &problem));
+    const Pose2D truth{1.0, 0.4, 0.0};
+    const Pose2D odometry{1.0, 0.06, 0.0};  // 6 cm off towards the wall
+    EXPECT_TRUE(mapper.AddOwnScan(testing::SimulateScan(wall, truth, laser_), 2.0, odometry, laser_, &problem));
+    return *mapper.KeyframePose(0, 1);
+  };
+  EXPECT_THAT(second_keyframe(options_), IsNearPose(Pose2D{1.0, 0.4, 0.0}, 0.02));
+  MapperOptions both_faces = options_;
+  both_faces.match_seen_side_only = false;
+  EXPECT_GT(second_keyframe(both_faces).y, 0.4 + 0.08) << "the scene does not pull a matcher that uses both faces";
+}
+
 }  // namespace
 }  // namespace mapper
 }  // namespace coop_explore
