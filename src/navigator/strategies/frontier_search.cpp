@@ -64,36 +64,52 @@ std::vector<int> FrontierCellsWhere(const Costmap& costmap, bool map_border_is_f
 std::vector<int> FindFrontierCells(const Costmap& costmap, const std::vector<uint8_t>& reachable,
                                    bool map_border_is_frontier) {
   assert(reachable.size() == static_cast<size_t>(costmap.geometry.size()));
-  // As FrontierCellsWhere, but the reachable cells (often a small part of a large map) are found
-  // eight at a time: a word of unreachable cells is skipped at once.
+  // The test of FrontierCellsWhere, eight cells at a time away from the grid border (the grid
+  // is large, frontier cells are few).
   const GridGeometry& g = costmap.geometry;
   const int width = g.width, height = g.height;
   const int8_t* const occupancy = costmap.occupancy.data();
   const uint8_t* const r = reachable.data();
   std::vector<int> cells;
+  // Eight cells at a time where all eight and their 4-neighbours lie inside the grid: byte masks
+  // (0x80 in each byte where the test holds) of free, reachable and "an unknown 4-neighbour".
+  constexpr uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full, kHigh = 0x8080808080808080ull;
+  const auto load = [](const void* p) {
+    uint64_t word;
+    std::memcpy(&word, p, sizeof(word));
+    return word;
+  };
+  const auto zero_bytes = [](uint64_t v) { return ~(((v & kLow7) + kLow7) | v | kLow7); };
+  static_assert(kFree == 0 && kUnknown == -1, "the byte masks below test 0 and 0xff");
+  const auto test_cell = [&](int cell, int cx, bool inner_row) {
+    if (!r[cell] || occupancy[cell] != kFree) return;
+    const bool frontier =
+        inner_row && cx > 0 && cx < width - 1
+            ? occupancy[cell - 1] == kUnknown || occupancy[cell + 1] == kUnknown ||
+                  occupancy[cell - width] == kUnknown || occupancy[cell + width] == kUnknown
+            : IsFrontierCell(costmap, cell, map_border_is_frontier);
+    if (frontier) cells.push_back(cell);
+  };
   for (int cy = 0; cy < height; ++cy) {
     const int row = cy * width;
     const bool inner_row = cy > 0 && cy < height - 1;
-    for (int cx = 0; cx < width;) {
-      const int cell = row + cx;
-      if (cx + 8 <= width) {
-        uint64_t word;
-        std::memcpy(&word, r + cell, sizeof(word));
-        if (word == 0) {
-          cx += 8;
-          continue;
-        }
+    int cx = 0;
+    if (inner_row) {
+      test_cell(row, 0, true);
+      for (cx = 1; cx + 8 < width; cx += 8) {
+        const int cell = row + cx;
+        const uint64_t reach = load(r + cell);
+        if (reach == 0) continue;
+        const uint64_t unknown_next =
+            zero_bytes(~load(occupancy + cell - 1)) | zero_bytes(~load(occupancy + cell + 1)) |
+            zero_bytes(~load(occupancy + cell - width)) | zero_bytes(~load(occupancy + cell + width));
+        uint64_t hits = zero_bytes(load(occupancy + cell)) & ~zero_bytes(reach) & unknown_next &
+                        kHigh;
+        for (; hits != 0; hits &= hits - 1)
+          cells.push_back(cell + __builtin_ctzll(hits) / 8);  // little-endian: byte k = cell + k
       }
-      if (r[cell] && occupancy[cell] == kFree) {
-        const bool frontier =
-            inner_row && cx > 0 && cx < width - 1
-                ? occupancy[cell - 1] == kUnknown || occupancy[cell + 1] == kUnknown ||
-                      occupancy[cell - width] == kUnknown || occupancy[cell + width] == kUnknown
-                : IsFrontierCell(costmap, cell, map_border_is_frontier);
-        if (frontier) cells.push_back(cell);
-      }
-      ++cx;
     }
+    for (; cx < width; ++cx) test_cell(row + cx, cx, inner_row);
   }
   return cells;
 }
