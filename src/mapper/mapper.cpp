@@ -814,7 +814,8 @@ size_t Mapper::memoryBytes() const {
   size_t bytes = grid_.memoryBytes();
   for (const Node& n : nodes_)
     bytes += sizeof(Node) + n.keyframe.scan.ranges.capacity() * sizeof(float) +
-             n.points.capacity() * sizeof(Eigen::Vector2d);
+             (n.points.capacity() + n.facing.capacity()) * sizeof(Eigen::Vector2d) +
+             n.rendered_teammates.capacity() / 8;
   bytes += graph_.edges().capacity() * sizeof(PoseGraphEdge) +
            static_cast<size_t>(graph_.size()) * (sizeof(Pose2D) + 1);
   return bytes;
