@@ -48,8 +48,7 @@ min_slow_fraction: 0.05               # ... proportionally, down to this fractio
 weight_closeness: 1.0                 # score: squared distance to the requested (velocity, turn)
 weight_safety: 0.3                    # score: unused fraction of the lookahead, times the scale
 weight_continuity: 0.05               # score: direction change from the last command (/ pi)
-weight_keep_right: 0.1                # score: turning further left than asked (head-on: both pass right) ...
-weight_keep_right_oncoming: 1.0       # ... this weight while a moving obstacle comes towards the robot from ahead
+weight_keep_right: 0.1                # score: turning further left than asked (head-on: both pass right)
 
 # Stuck detection and escape.
 stuck_time_s: 3.0                     # asked to move, no progress this long: stuck

@@ -45,7 +45,7 @@ const std::vector<MovingObstacle>& MovingObstacleTracker::Update(
   std::vector<MovingObstacle> clusters;
   const auto close_surface = [&](size_t begin, size_t end) {
     size_t moving = 0;
-    for (size_t i = begin; i < end; ++i) moving += hits[i].moving || hits[i].appeared ? 1 : 0;
+    for (size_t i = begin; i < end; ++i) moving += hits[i].moving ? 1 : 0;
     if (moving == 0 || moving < options_.min_moving_fraction * static_cast<double>(end - begin)) return;
     MovingObstacle obstacle;
     for (size_t i = begin; i < end; ++i) {

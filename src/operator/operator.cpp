@@ -47,7 +47,6 @@ std::vector<std::string> OperatorOptions::Validate() const {
   RequireRange(weight_safety, 0.0, 1e6, "weight_safety", &problems);
   RequireRange(weight_continuity, 0.0, 1e6, "weight_continuity", &problems);
   RequireRange(weight_keep_right, 0.0, 1e6, "weight_keep_right", &problems);
-  RequireRange(weight_keep_right_oncoming, 0.0, 1e6, "weight_keep_right_oncoming", &problems);
   RequireRange(moving_obstacle_margin_m, 0.0, 1.0, "moving_obstacle_margin_m", &problems);
   RequireRange(moving_obstacle_prediction_s, 0.0, 5.0, "moving_obstacle_prediction_s", &problems);
   RequireRange(moving_obstacle_min_speed_mps, 0.0, 5.0, "moving_obstacle_min_speed_mps", &problems);
@@ -256,15 +255,10 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   }
   const size_t predicted_begin = obstacles_.size();
   const double horizon_s = options_.moving_obstacle_prediction_s + latency_s_;
-  bool oncoming = false;  // something moves towards the robot from ahead, within the table's reach
   for (const MovingObstacle& obstacle : tracker_.obstacles()) {
     const double speed = obstacle.velocity.norm();
-    if (!obstacle.has_velocity || speed < options_.moving_obstacle_min_speed_mps) continue;
-    const Eigen::Vector2d q = to_robot * obstacle.centroid;
-    const Eigen::Vector2d v = to_robot * (obstacle.centroid + obstacle.velocity) - q;  // rotated only
-    if (q.x() > 0.0 && q.norm() < table_->reach_m() && -v.dot(q.normalized()) >= options_.moving_obstacle_min_speed_mps)
-      oncoming = true;
-    if (horizon_s <= 0.0) continue;
+    if (!obstacle.has_velocity || speed < options_.moving_obstacle_min_speed_mps || horizon_s <= 0.0)
+      continue;
     const int steps = static_cast<int>(std::ceil(speed * horizon_s / local_map_.geometry().resolution_m));
     for (int k = 1; k <= steps; ++k) {
       const Eigen::Vector2d shift = obstacle.velocity * (horizon_s * k / steps);
@@ -359,9 +353,7 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     // Two robots dodging each other mirror-wise (one left, one right) stay in each other's way;
     // a common rule (pass on the right) makes both dodge to their right.
     if (!desired.stop_at_obstacles)
-      cost += (oncoming ? std::max(options_.weight_keep_right, options_.weight_keep_right_oncoming)
-                        : options_.weight_keep_right) *
-              target * std::max(0.0, target * arc.turn - desired.turn);
+      cost += options_.weight_keep_right * target * std::max(0.0, target * arc.turn - desired.turn);
     if (last_arc_ >= 0 && last_scale_ > 0.0)
       cost += options_.weight_continuity *
               std::abs(NormalizeAngle(arc.direction_rad - arcs[static_cast<size_t>(last_arc_)].direction_rad)) /

@@ -63,7 +63,6 @@ const std::vector<Field>& Fields() {
       COOP_REAL("weight_safety", core.weight_safety),
       COOP_REAL("weight_continuity", core.weight_continuity),
       COOP_REAL("weight_keep_right", core.weight_keep_right),
-      COOP_REAL("weight_keep_right_oncoming", core.weight_keep_right_oncoming),
       COOP_REAL("stuck_time_s", core.stuck_time_s),
       COOP_REAL("progress_distance_m", core.progress_distance_m),
       COOP_REAL("progress_angle_rad", core.progress_angle_rad),

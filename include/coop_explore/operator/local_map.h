@@ -83,10 +83,7 @@ class LocalMap {
   // side stay flagged for a while, so those alone do not show where it is).
   struct Hit {
     Eigen::Vector2d centre;  // odom
-    bool moving = false;     // flagged moving (isMoving)
-    bool appeared = false;   // free before this scan, no surface this scan sees next to it: it
-                             // moved here, or came closer (a robot driving towards this one, its
-                             // previous front hidden behind this return: not flagged moving)
+    bool moving = false;
   };
   std::vector<Hit> LatestHits() const;
   bool isMoving(int cx, int cy) const {
@@ -106,11 +103,7 @@ class LocalMap {
   Grid<uint32_t> moving_until_;  // scan count until which the cell counts as moving
   uint32_t scans_ = 0;           // scans inserted
   Grid<uint8_t> previous_;       // scratch: the cells before the current scan
-  void ForgetLatestHits();
-
-  enum HitMark : uint8_t { kNotHit = 0, kHit = 1, kHitAppeared = 2 };
   std::vector<int> hit_cells_;   // the latest scan's hits (repeats included)
-  Grid<uint8_t> hit_now_;        // HitMark of each cell for the latest scan (kNotHit elsewhere)
 };
 
 }  // namespace op

@@ -16,7 +16,7 @@ namespace op {
 struct MovingObstacleTrackerOptions {
   double cluster_distance_m = 0.15;  // consecutive hits this close are one surface (a robot's
                                      // visible side has gaps of a cell or two between returns)
-  double min_moving_fraction = 0.3;  // a surface with this share of moving or appeared cells is an obstacle
+  double min_moving_fraction = 0.3;  // a surface with this share of moving cells is an obstacle
                                      // that moves (a side parallel to the motion is not flagged)
   double gate_distance_m = 0.4;      // a cluster continues the track whose extrapolated centroid
                                      // is this close (0.1 s of two robots closing at 1.5 m/s,

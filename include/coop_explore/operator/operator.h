@@ -43,9 +43,6 @@ struct OperatorOptions {
   double weight_continuity = 0.05;             // ... plus direction change from the last command
   double weight_keep_right = 0.1;              // ... plus turning further left than asked (avoid
                                                // mode): robots meeting head-on both dodge right
-  double weight_keep_right_oncoming = 1.0;     // ... with this weight while a moving obstacle
-                                               // comes towards the robot from ahead (a weak rule
-                                               // loses to a noisy first velocity estimate)
   double stuck_time_s = 3.0;                   // asked to move but no progress this long: stuck
   double progress_distance_m = 0.05;           // progress: moved this far ...
   double progress_angle_rad = 0.15;            // ... or turned this much
