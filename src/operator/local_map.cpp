@@ -78,7 +78,6 @@ void LocalMap::Follow(const Eigen::Vector2d& position) {
   const int shift_x = static_cast<int>(std::lround((moved.origin.x() - g.origin.x()) / g.resolution_m));
   const int shift_y = static_cast<int>(std::lround((moved.origin.y() - g.origin.y()) / g.resolution_m));
   cells_ = Shifted(cells_, moved, shift_x, shift_y, uint8_t{kUnknownCell});
-  hit_cells_.clear();  // indices of the old window
   moving_until_ = Shifted(moving_until_, moved, shift_x, shift_y, uint32_t{0});
 }
 
@@ -143,7 +142,6 @@ void LocalMap::FlagIfMoving(int index) {
 void LocalMap::Clear() {
   std::fill(cells_.cells.begin(), cells_.cells.end(), kUnknownCell);
   std::fill(moving_until_.cells.begin(), moving_until_.cells.end(), 0u);
-  hit_cells_.clear();
 }
 
 std::vector<Eigen::Vector2d> LocalMap::OccupiedCentres() const {
@@ -161,17 +159,6 @@ std::vector<Eigen::Vector2d> LocalMap::MovingCentres() const {
     if (cells_.cells[static_cast<size_t>(i)] == kOccupiedCell && moving_until_.cells[static_cast<size_t>(i)] > scans_)
       centres.push_back(g.indexToWorld(i));
   return centres;
-}
-
-std::vector<LocalMap::Hit> LocalMap::LatestHits() const {
-  std::vector<Hit> hits;
-  int previous = -1;
-  for (const int index : hit_cells_) {
-    if (index == previous) continue;
-    previous = index;
-    hits.push_back({cells_.geometry.indexToWorld(index), moving_until_.cells[static_cast<size_t>(index)] > scans_});
-  }
-  return hits;
 }
 
 void LocalMap::MarkOccupied(const Eigen::Vector2d& point) {

@@ -78,14 +78,6 @@ class LocalMap {
   std::vector<Eigen::Vector2d> OccupiedCentres() const;
   // Centres (odom) of the occupied cells flagged moving (a subset of OccupiedCentres()).
   std::vector<Eigen::Vector2d> MovingCentres() const;
-  // The cells the latest scan hit, in beam order (a cell hit by consecutive beams once): the
-  // visible surfaces, with their moving flag (the flagged cells behind a moving obstacle's visible
-  // side stay flagged for a while, so those alone do not show where it is).
-  struct Hit {
-    Eigen::Vector2d centre;  // odom
-    bool moving = false;
-  };
-  std::vector<Hit> LatestHits() const;
   bool isMoving(int cx, int cy) const {
     return isOccupied(cx, cy) && moving_until_.at(cx, cy) > scans_;
   }
@@ -103,7 +95,7 @@ class LocalMap {
   Grid<uint32_t> moving_until_;  // scan count until which the cell counts as moving
   uint32_t scans_ = 0;           // scans inserted
   Grid<uint8_t> previous_;       // scratch: the cells before the current scan
-  std::vector<int> hit_cells_;   // the latest scan's hits (repeats included)
+  std::vector<int> hit_cells_;   // scratch
 };
 
 }  // namespace op
