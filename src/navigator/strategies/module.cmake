@@ -55,8 +55,8 @@ function(_coop_register_exploration_tests)
   endforeach()
 endfunction()
 # In lockstep (speed 0) a run takes 20-60 s wall. Not in CI for now: in session 4 robots touched
-# (robot-robot contacts, 1-7 each) in 9 of about 70 runs across strategies (global_utility 5 of 19,
-# multiwave 2 of 11, local_utility 1 of 11, others 0 of 2-3 each), with the operator of session 3
+# (robot-robot contacts, 1-7 each) in 9 of 46 runs across strategies (global_utility 6 of 22,
+# multiwave 2 of 8, local_utility 1 of 7, the others 0 of 3 each), with the operator of session 3
 # and with its moving-obstacle tracker, with and without the mapper's teammate filter; session 3
 # had 0 in about 20 runs of the five. Issue 4/5's notes. Run them with
 # scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON (then scripts/test), or one by hand:
