@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 set(COOP_CATKIN_COMPONENTS
   roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-  actionlib actionlib_msgs move_base_msgs tf2 tf2_ros tf2_geometry_msgs pluginlib)
+  actionlib actionlib_msgs move_base_msgs tf2 tf2_ros tf2_msgs tf2_geometry_msgs pluginlib)
 find_package(catkin REQUIRED COMPONENTS ${COOP_CATKIN_COMPONENTS} message_generation)
 
 find_package(Eigen3 REQUIRED)

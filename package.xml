@@ -25,6 +25,7 @@
   <depend>move_base_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
+  <depend>tf2_msgs</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>pluginlib</depend>
   <depend>eigen</depend>

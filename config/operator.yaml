@@ -29,7 +29,15 @@ table_resolution_m: 0.02              # lookup cell side (its half-diagonal is a
 sample_step_m: 0.01                   # sweep sampling (half of it is added to the footprint)
 safety_margin_m: 0.02                 # clearance kept to every obstacle cell
 selection_margin_m: 0.03              # extra clearance needed to switch to another arc (hysteresis)
-moving_obstacle_margin_m: 0.25        # extra clearance to moving cells (other robots, people); 0.15 let two robots meeting head-on touch in 2 of 10 runs
+moving_obstacle_margin_m: 0.25        # extra clearance to moving cells (other robots, people)
+moving_obstacle_prediction_s: 1.0     # moving obstacles block where they go: cells extrapolated this far
+moving_obstacle_min_speed_mps: 0.1    # slower velocity estimates are not extrapolated
+moving_cluster_distance_m: 0.15       # consecutive scan hits this close form one surface ...
+moving_min_fraction: 0.3              # ... a moving obstacle when this share of its cells is flagged moving
+moving_gate_distance_m: 0.4           # a cluster continues the track whose extrapolated centroid is this close
+moving_history_s: 0.6                 # velocity: least-squares slope of the centroid over this window ...
+moving_min_history_s: 0.25            # ... once the track is this old
+moving_max_speed_mps: 1.0             # velocity estimates are clamped to this
 
 # Speed selection.
 control_period_s: 0.1                 # time between steps (the scan period)
@@ -40,7 +48,8 @@ min_slow_fraction: 0.05               # ... proportionally, down to this fractio
 weight_closeness: 1.0                 # score: squared distance to the requested (velocity, turn)
 weight_safety: 0.3                    # score: unused fraction of the lookahead, times the scale
 weight_continuity: 0.05               # score: direction change from the last command (/ pi)
-weight_keep_right: 0.1                # score: turning further left than asked (head-on: both pass right)
+weight_keep_right: 0.1                # score: turning further left than asked (head-on: both pass right) ...
+weight_keep_right_oncoming: 1.0       # ... this weight while a moving obstacle comes towards the robot from ahead
 
 # Stuck detection and escape.
 stuck_time_s: 3.0                     # asked to move, no progress this long: stuck

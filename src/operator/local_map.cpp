@@ -64,6 +64,7 @@ LocalMap::LocalMap(const LocalMapOptions& options) : options_(options) {
   g.origin = SnappedOrigin(Eigen::Vector2d::Zero(), g);
   cells_ = Grid<uint8_t>(g, kUnknownCell);
   moving_until_ = Grid<uint32_t>(g, 0);
+  hit_now_ = Grid<uint8_t>(g, kNotHit);
 }
 
 void LocalMap::Follow(const Eigen::Vector2d& position) {
@@ -77,7 +78,9 @@ void LocalMap::Follow(const Eigen::Vector2d& position) {
   moved.origin = SnappedOrigin(position, g);
   const int shift_x = static_cast<int>(std::lround((moved.origin.x() - g.origin.x()) / g.resolution_m));
   const int shift_y = static_cast<int>(std::lround((moved.origin.y() - g.origin.y()) / g.resolution_m));
+  ForgetLatestHits();  // indices of the old window
   cells_ = Shifted(cells_, moved, shift_x, shift_y, uint8_t{kUnknownCell});
+  hit_now_.geometry = moved;
   moving_until_ = Shifted(moving_until_, moved, shift_x, shift_y, uint32_t{0});
 }
 
@@ -86,7 +89,7 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
   const GridGeometry& g = cells_.geometry;
   cv::Mat image(g.height, g.width, CV_8UC1, cells_.cells.data());
   const cv::Point origin_cell = ToCvCell(g, sensor_pose.translation());
-  hit_cells_.clear();
+  ForgetLatestHits();
   if (options_.moving_hold_scans > 0) previous_ = cells_;
   ++scans_;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
@@ -116,6 +119,7 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
       **it = kFreeCell;
     }
   }
+  for (const int index : hit_cells_) hit_now_.cells[static_cast<size_t>(index)] = kHit;
   for (const int index : hit_cells_) {
     if (options_.moving_hold_scans > 0 && cells_.cells[static_cast<size_t>(index)] != kOccupiedCell)
       FlagIfMoving(index);
@@ -129,19 +133,32 @@ void LocalMap::FlagIfMoving(int index) {
   if (previous_.cells[static_cast<size_t>(index)] != kFreeCell) return;  // unknown: first sight
   const int cx = index % g.width, cy = index / g.width;
   // Next to a static occupied cell: a static surface seen one cell off (range noise, grazing
-  // rays). Next to moving cells only, or in free space: the obstacle moved here.
+  // rays) -- or an obstacle that came a cell or two closer, its previous front now hidden behind
+  // this return (another robot driving towards this one): that is only "appeared" (no margin,
+  // evidence for the tracker). Next to moving cells only, or in free space: the obstacle moved here.
+  bool beside_static = false, beside_visible_static = false;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
       if ((dx == 0 && dy == 0) || !g.contains(cx + dx, cy + dy)) continue;
-      if (previous_.at(cx + dx, cy + dy) == kOccupiedCell && moving_until_.at(cx + dx, cy + dy) + 1 <= scans_)
-        return;
+      if (previous_.at(cx + dx, cy + dy) == kOccupiedCell && moving_until_.at(cx + dx, cy + dy) + 1 <= scans_) {
+        beside_static = true;
+        if (hit_now_.at(cx + dx, cy + dy) != kNotHit) beside_visible_static = true;
+      }
     }
+  if (!beside_visible_static) hit_now_.cells[static_cast<size_t>(index)] = kHitAppeared;
+  if (beside_static) return;
   moving_until_.cells[static_cast<size_t>(index)] = scans_ + static_cast<uint32_t>(options_.moving_hold_scans);
 }
 
 void LocalMap::Clear() {
   std::fill(cells_.cells.begin(), cells_.cells.end(), kUnknownCell);
   std::fill(moving_until_.cells.begin(), moving_until_.cells.end(), 0u);
+  ForgetLatestHits();
+}
+
+void LocalMap::ForgetLatestHits() {
+  for (const int index : hit_cells_) hit_now_.cells[static_cast<size_t>(index)] = kNotHit;
+  hit_cells_.clear();
 }
 
 std::vector<Eigen::Vector2d> LocalMap::OccupiedCentres() const {
@@ -159,6 +176,18 @@ std::vector<Eigen::Vector2d> LocalMap::MovingCentres() const {
     if (cells_.cells[static_cast<size_t>(i)] == kOccupiedCell && moving_until_.cells[static_cast<size_t>(i)] > scans_)
       centres.push_back(g.indexToWorld(i));
   return centres;
+}
+
+std::vector<LocalMap::Hit> LocalMap::LatestHits() const {
+  std::vector<Hit> hits;
+  int previous = -1;
+  for (const int index : hit_cells_) {
+    if (index == previous) continue;
+    previous = index;
+    hits.push_back({cells_.geometry.indexToWorld(index), moving_until_.cells[static_cast<size_t>(index)] > scans_,
+                    hit_now_.cells[static_cast<size_t>(index)] == kHitAppeared});
+  }
+  return hits;
 }
 
 void LocalMap::MarkOccupied(const Eigen::Vector2d& point) {

@@ -30,6 +30,7 @@ double Clamp1(double x) { return std::isfinite(x) ? std::clamp(x, -1.0, 1.0) : 0
 
 std::vector<std::string> OperatorOptions::Validate() const {
   std::vector<std::string> problems = local_map.Validate();
+  for (const std::string& p : moving.Validate()) problems.push_back(p);
   ArcTableOptions table = arcs;
   table.obstacle_radius_m = 0.0;  // derived below, checked here
   for (const std::string& p : table.Validate()) problems.push_back(p);
@@ -46,7 +47,10 @@ std::vector<std::string> OperatorOptions::Validate() const {
   RequireRange(weight_safety, 0.0, 1e6, "weight_safety", &problems);
   RequireRange(weight_continuity, 0.0, 1e6, "weight_continuity", &problems);
   RequireRange(weight_keep_right, 0.0, 1e6, "weight_keep_right", &problems);
+  RequireRange(weight_keep_right_oncoming, 0.0, 1e6, "weight_keep_right_oncoming", &problems);
   RequireRange(moving_obstacle_margin_m, 0.0, 1.0, "moving_obstacle_margin_m", &problems);
+  RequireRange(moving_obstacle_prediction_s, 0.0, 5.0, "moving_obstacle_prediction_s", &problems);
+  RequireRange(moving_obstacle_min_speed_mps, 0.0, 5.0, "moving_obstacle_min_speed_mps", &problems);
   RequireRange(stuck_time_s, 0.1, 1e4, "stuck_time_s", &problems);
   RequireRange(progress_distance_m, 1e-3, 10.0, "progress_distance_m", &problems);
   RequireRange(progress_angle_rad, 1e-3, M_PI, "progress_angle_rad", &problems);
@@ -78,7 +82,8 @@ Operator::Operator(const OperatorOptions& options, OperatorTables tables)
     : options_(options),
       table_(std::move(tables.keep)),
       select_table_(std::move(tables.select)),
-      local_map_(options.local_map) {
+      local_map_(options.local_map),
+      tracker_(options.moving) {
   assert(table_->options().arc_count == options.arcs.arc_count &&
          table_->options().lookahead_distance_m == options.arcs.lookahead_distance_m &&
          table_->options().max_linear_velocity_mps == options.arcs.max_linear_velocity_mps &&
@@ -88,9 +93,11 @@ Operator::Operator(const OperatorOptions& options, OperatorTables tables)
 }
 
 ScanInsertResult Operator::AddScan(const LaserScan2D& scan, const Pose2D& sensor_pose,
-                                   const Eigen::Vector2d& robot_position) {
+                                   const Eigen::Vector2d& robot_position, double stamp_s) {
   local_map_.Follow(robot_position);
-  return local_map_.Insert(scan, sensor_pose);
+  const ScanInsertResult result = local_map_.Insert(scan, sensor_pose);
+  tracker_.Update(local_map_.LatestHits(), stamp_s);
+  return result;
 }
 
 double Operator::ElapsedSinceLastStep(double now_s) const {
@@ -232,7 +239,11 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   far_points_.clear();
   touching_.clear();
   // Moving cells are grown by moving_obstacle_margin_m (a ring of points around each): the
-  // arcs are checked against a static world, and whatever moves there may come closer.
+  // arcs are checked against a static world, and whatever moves there may come closer. A moving
+  // obstacle with a velocity estimate also blocks where it is going: its visible cells extrapolated, one
+  // point per local map cell of travel, over the command's delay plus the prediction horizon.
+  // Those points constrain the arcs only, not the clearance (the robot slows down for what is
+  // near, not for what may come).
   obstacles_ = local_map_.OccupiedCentres();
   if (options_.moving_obstacle_margin_m > 0.0) {
     constexpr int kRing = 8;
@@ -243,15 +254,31 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
                                           Eigen::Vector2d(std::cos(angle), std::sin(angle)));
       }
   }
-  for (const Eigen::Vector2d& centre : obstacles_) {
-    const Eigen::Vector2d q = to_robot * centre;
+  const size_t predicted_begin = obstacles_.size();
+  const double horizon_s = options_.moving_obstacle_prediction_s + latency_s_;
+  bool oncoming = false;  // something moves towards the robot from ahead, within the table's reach
+  for (const MovingObstacle& obstacle : tracker_.obstacles()) {
+    const double speed = obstacle.velocity.norm();
+    if (!obstacle.has_velocity || speed < options_.moving_obstacle_min_speed_mps) continue;
+    const Eigen::Vector2d q = to_robot * obstacle.centroid;
+    const Eigen::Vector2d v = to_robot * (obstacle.centroid + obstacle.velocity) - q;  // rotated only
+    if (q.x() > 0.0 && q.norm() < table_->reach_m() && -v.dot(q.normalized()) >= options_.moving_obstacle_min_speed_mps)
+      oncoming = true;
+    if (horizon_s <= 0.0) continue;
+    const int steps = static_cast<int>(std::ceil(speed * horizon_s / local_map_.geometry().resolution_m));
+    for (int k = 1; k <= steps; ++k) {
+      const Eigen::Vector2d shift = obstacle.velocity * (horizon_s * k / steps);
+      for (const Eigen::Vector2d& centre : obstacle.cells) obstacles_.push_back(centre + shift);
+    }
+  }
+  for (size_t i = 0; i < obstacles_.size(); ++i) {
+    const Eigen::Vector2d q = to_robot * obstacles_[i];
     if (std::abs(q.x()) > reach || std::abs(q.y()) > reach) continue;
     const double distance = DistanceToFootprint(fp, Pose2D(), q);
     const double clearance = std::max(0.0, distance - cell_radius);
-    if (q.x() >= fp.center_x_m)
-      front_clearance = std::min(front_clearance, clearance);
-    else
-      rear_clearance = std::min(rear_clearance, clearance);
+    if (i < predicted_begin)  // (predictions have no clearance)
+      (q.x() >= fp.center_x_m ? front_clearance : rear_clearance) =
+          std::min(q.x() >= fp.center_x_m ? front_clearance : rear_clearance, clearance);
     // Cells already within the keep growth would block every arc from the start: for them the
     // rule is "no closer than now" (touching_). Cells within the selection growth are judged with
     // the keep growth only, else the robot could not start again next to a wall.
@@ -332,7 +359,9 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     // Two robots dodging each other mirror-wise (one left, one right) stay in each other's way;
     // a common rule (pass on the right) makes both dodge to their right.
     if (!desired.stop_at_obstacles)
-      cost += options_.weight_keep_right * target * std::max(0.0, target * arc.turn - desired.turn);
+      cost += (oncoming ? std::max(options_.weight_keep_right, options_.weight_keep_right_oncoming)
+                        : options_.weight_keep_right) *
+              target * std::max(0.0, target * arc.turn - desired.turn);
     if (last_arc_ >= 0 && last_scale_ > 0.0)
       cost += options_.weight_continuity *
               std::abs(NormalizeAngle(arc.direction_rad - arcs[static_cast<size_t>(last_arc_)].direction_rad)) /
@@ -378,6 +407,7 @@ void Operator::Commit(const OperatorDecision& decision, double now_s) {
 
 void Operator::Reset() {
   local_map_.Clear();
+  tracker_.Reset();
   last_command_ = {};
   last_arc_ = -1;
   last_scale_ = 0.0;

@@ -11,6 +11,7 @@
 #include <std_msgs/Bool.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "conversions.h"
@@ -25,9 +26,10 @@ namespace op {
 namespace {
 
 constexpr double kWarnPeriodS = 5.0;
-// Scans waiting for their tf: at most this many, retried this often (wall clock).
+// Scans waiting for their tf: at most this many. They are retried on every tf message; the
+// timer (wall clock) is only the fallback for a tf that came in before its scan was queued.
 constexpr size_t kPendingScans = 5;
-constexpr double kPendingRetryS = 0.005;
+constexpr double kPendingRetryS = 0.05;
 
 struct Frames {
   std::string odom;
@@ -42,7 +44,9 @@ class OperatorNode {
         params_(params),
         frames_(frames),
         core_(std::move(core)),
-        listener_(buffer_) {
+        // The listener fills the buffer from the node's own callback queue (no thread of its
+        // own), so a tf message is in the buffer before OnTf below sees the same message.
+        listener_(buffer_, nh_, /*spin_thread=*/false) {
     cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>(topics::kCmdVel, 1);
     stuck_pub_ = nh_.advertise<std_msgs::Bool>(topics::kStuck, 1, /*latch=*/true);
     if (params_.node.publish_markers)
@@ -52,6 +56,8 @@ class OperatorNode {
                              ros::TransportHints().tcpNoDelay());
     scan_sub_ = nh_.subscribe(topics::kScan, 5, &OperatorNode::OnScanMessage, this,
                               ros::TransportHints().tcpNoDelay());
+    tf_sub_ = nh_.subscribe("/tf", 50, &OperatorNode::OnTf, this, ros::TransportHints().tcpNoDelay());
+    tf_static_sub_ = nh_.subscribe("/tf_static", 50, &OperatorNode::OnTf, this);
     pending_timer_ = nh_.createWallTimer(ros::WallDuration(kPendingRetryS),
                                          [this](const ros::WallTimerEvent&) { ProcessPending(); });
     watchdog_ = nh_.createTimer(ros::Duration(0.5 * params_.node.scan_timeout_s),
@@ -80,6 +86,12 @@ class OperatorNode {
     pending_.push_back(msg);
     while (pending_.size() > kPendingScans) DropPending("no tf for it yet, the queue is full");
     ProcessPending();
+  }
+
+  // A scan waiting for this transform goes at once: in the simulator's lockstep the clock waits
+  // for it, and a late step acts on an older view of the obstacles around.
+  void OnTf(const tf2_msgs::TFMessage::ConstPtr&) {
+    if (!pending_.empty()) ProcessPending();
   }
 
   bool Transformable(const sensor_msgs::LaserScan& scan) const {
@@ -141,7 +153,7 @@ class OperatorNode {
       ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a scan, no pose for it: %s", reason.c_str());
       return;
     }
-    const ScanInsertResult inserted = core_->AddScan(*scan, *sensor, robot->translation());
+    const ScanInsertResult inserted = core_->AddScan(*scan, *sensor, robot->translation(), msg->header.stamp.toSec());
     if (inserted.invalid > 0)
       ROS_WARN_THROTTLE(kWarnPeriodS, "operator: %d of %zu beams invalid (NaN, -inf, below range_min), dropped",
                         inserted.invalid, msg->ranges.size());
@@ -197,7 +209,7 @@ class OperatorNode {
   std::unique_ptr<Operator> core_;
   tf2_ros::Buffer buffer_;
   tf2_ros::TransformListener listener_;
-  ros::Subscriber scan_sub_, cmd_sub_;
+  ros::Subscriber scan_sub_, cmd_sub_, tf_sub_, tf_static_sub_;
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending_;
   ros::WallTimer pending_timer_;
   ros::Publisher cmd_vel_pub_, stuck_pub_, marker_pub_;

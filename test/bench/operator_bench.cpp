@@ -96,7 +96,7 @@ int main() {
     DesiredMotion desired{1.0, std::clamp(1.5 * heading_error, -1.0, 1.0), false};
     const double c0 = ThreadCpuMicros();
     const auto t0 = Clock::now();
-    op.AddScan(scan, sensor, pose.translation());
+    op.AddScan(scan, sensor, pose.translation(), now);
     const auto t1 = Clock::now();
     const OperatorDecision d = op.Step(pose, desired, now, 0.02);
     const auto t2 = Clock::now();

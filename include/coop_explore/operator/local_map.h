@@ -78,6 +78,17 @@ class LocalMap {
   std::vector<Eigen::Vector2d> OccupiedCentres() const;
   // Centres (odom) of the occupied cells flagged moving (a subset of OccupiedCentres()).
   std::vector<Eigen::Vector2d> MovingCentres() const;
+  // The cells the latest scan hit, in beam order (a cell hit by consecutive beams once): the
+  // visible surfaces, with their moving flag (the flagged cells behind a moving obstacle's visible
+  // side stay flagged for a while, so those alone do not show where it is).
+  struct Hit {
+    Eigen::Vector2d centre;  // odom
+    bool moving = false;     // flagged moving (isMoving)
+    bool appeared = false;   // free before this scan, no surface this scan sees next to it: it
+                             // moved here, or came closer (a robot driving towards this one, its
+                             // previous front hidden behind this return: not flagged moving)
+  };
+  std::vector<Hit> LatestHits() const;
   bool isMoving(int cx, int cy) const {
     return isOccupied(cx, cy) && moving_until_.at(cx, cy) > scans_;
   }
@@ -95,7 +106,11 @@ class LocalMap {
   Grid<uint32_t> moving_until_;  // scan count until which the cell counts as moving
   uint32_t scans_ = 0;           // scans inserted
   Grid<uint8_t> previous_;       // scratch: the cells before the current scan
-  std::vector<int> hit_cells_;   // scratch
+  void ForgetLatestHits();
+
+  enum HitMark : uint8_t { kNotHit = 0, kHit = 1, kHitAppeared = 2 };
+  std::vector<int> hit_cells_;   // the latest scan's hits (repeats included)
+  Grid<uint8_t> hit_now_;        // HitMark of each cell for the latest scan (kNotHit elsewhere)
 };
 
 }  // namespace op

@@ -11,12 +11,14 @@
 #include "coop_explore/common/pose2d.h"
 #include "coop_explore/operator/arc_table.h"
 #include "coop_explore/operator/local_map.h"
+#include "coop_explore/operator/moving_obstacle_tracker.h"
 
 namespace coop_explore {
 namespace op {
 
 struct OperatorOptions {
   LocalMapOptions local_map;
+  MovingObstacleTrackerOptions moving;
   // Footprint, velocity limits and the candidate arcs. arcs.obstacle_radius_m is derived (the
   // local map cell's half-diagonal plus safety_margin_m) and overwritten by the constructor.
   ArcTableOptions arcs;
@@ -24,6 +26,9 @@ struct OperatorOptions {
   double selection_margin_m = 0.03;            // extra clearance to switch to another arc
   double moving_obstacle_margin_m = 0.25;      // extra clearance to cells flagged moving (another
                                                // robot closing in at 0.75 m/s for 0.2 s)
+  double moving_obstacle_prediction_s = 1.0;   // a moving obstacle's cells are extrapolated along
+                                               // its velocity this far (plus the command's delay)
+  double moving_obstacle_min_speed_mps = 0.1;  // slower estimates are not extrapolated (jitter)
   // Pioneer 3-AT firmware (ARIA) defaults, the same as the simulator's robot model.
   double max_linear_acceleration_mps2 = 0.3;
   double max_angular_acceleration_rps2 = 100.0 * M_PI / 180.0;
@@ -38,6 +43,9 @@ struct OperatorOptions {
   double weight_continuity = 0.05;             // ... plus direction change from the last command
   double weight_keep_right = 0.1;              // ... plus turning further left than asked (avoid
                                                // mode): robots meeting head-on both dodge right
+  double weight_keep_right_oncoming = 1.0;     // ... with this weight while a moving obstacle
+                                               // comes towards the robot from ahead (a weak rule
+                                               // loses to a noisy first velocity estimate)
   double stuck_time_s = 3.0;                   // asked to move but no progress this long: stuck
   double progress_distance_m = 0.05;           // progress: moved this far ...
   double progress_angle_rad = 0.15;            // ... or turned this much
@@ -103,10 +111,10 @@ class Operator {
   Operator(const Operator&) = delete;
   Operator& operator=(const Operator&) = delete;
 
-  // Integrates a scan from a sensor at `sensor_pose` (odom); the local map first follows
-  // `robot_position` (odom).
+  // Integrates a scan stamped `stamp_s` from a sensor at `sensor_pose` (odom); the local map
+  // first follows `robot_position` (odom). The moving obstacles are tracked from scan to scan.
   ScanInsertResult AddScan(const LaserScan2D& scan, const Pose2D& sensor_pose,
-                           const Eigen::Vector2d& robot_position);
+                           const Eigen::Vector2d& robot_position, double stamp_s);
 
   // One control step for a robot at `robot_pose` (base_link in odom, at the time of the latest
   // scan). The command will act `prediction_s` later (scan age plus transport): the robot is
@@ -122,6 +130,7 @@ class Operator {
   void Reset();
 
   const LocalMap& localMap() const { return local_map_; }
+  const std::vector<MovingObstacle>& movingObstacles() const { return tracker_.obstacles(); }
   LocalMap* mutableLocalMap() { return &local_map_; }
   const ArcTable& arcTable() const { return *table_; }
   const ArcTable& selectionTable() const { return *select_table_; }
@@ -148,6 +157,7 @@ class Operator {
   std::shared_ptr<const ArcTable> table_;         // "keep"
   std::shared_ptr<const ArcTable> select_table_;  // "select"
   LocalMap local_map_;
+  MovingObstacleTracker tracker_;
 
   VelocityCommand last_command_;
   int last_arc_ = -1;
@@ -159,7 +169,8 @@ class Operator {
   Pose2D progress_anchor_;
   double progress_anchor_s_ = -1.0;
 
-  // Scratch: obstacle points in odom (cells, rings around moving cells); in base_link (all; those
+  // Scratch: obstacle points in odom (cells, rings around moving cells, then the moving cells'
+  // extrapolations from index predicted_begin_ on); in base_link (all; those
   // in the selection band), free times per arc.
   std::vector<Eigen::Vector2d> obstacles_, points_, band_points_, far_points_;
   std::vector<std::pair<Eigen::Vector2d, double>> touching_;

@@ -147,7 +147,20 @@ TEST_F(LocalMapTest, FlagsObstaclesThatMoveOutOfFreeSpace) {
     return world;
   };
   double x = 2.5;
-  for (int k = 0; k < 12; ++k, x -= 0.06) map_.Insert(ScanWalls(sensor, box_at(x), 361), sensor);
+  int face_hits = 0, face_moving = 0;
+  for (int k = 0; k < 12; ++k, x -= 0.06) {
+    map_.Insert(ScanWalls(sensor, box_at(x), 361), sensor);
+    if (k < 2) continue;
+    // Each new front appeared, though the one before lies a cell behind it: that one is hidden
+    // now, so it is no static surface seen one cell off.
+    for (const LocalMap::Hit& hit : map_.LatestHits())
+      if (hit.centre.x() < 2.55 && std::abs(hit.centre.y()) < 0.3) {
+        ++face_hits;
+        face_moving += hit.moving || hit.appeared ? 1 : 0;
+      }
+  }
+  EXPECT_GT(face_hits, 0);
+  EXPECT_GE(face_moving, 0.9 * face_hits);
   const std::vector<Eigen::Vector2d> moving = map_.MovingCentres();
   ASSERT_FALSE(moving.empty());
   for (const Eigen::Vector2d& c : moving) {

@@ -53,7 +53,7 @@ class OperatorTest : public ::testing::Test {
     for (int i = 0; i < steps; ++i) {
       if (walls != nullptr) {
         const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
-        op_->AddScan(ScanWalls(sensor, *walls, 361), sensor, base_.pose.translation());
+        op_->AddScan(ScanWalls(sensor, *walls, 361), sensor, base_.pose.translation(), now_);
       }
       out.push_back(op_->Step(base_.pose, desired, now_, 0.0));
       base_.Advance(out.back().command, options_.control_period_s, options_);
@@ -230,7 +230,7 @@ TEST_F(OperatorTest, KeepsMoreDistanceToMovingObstacles) {
     SetUp();
     for (int k = 0; k < 15; ++k) {
       const double x = moving ? std::max(face, face + 1.0 - 0.1 * k) : face;
-      op_->AddScan(ScanWalls(sensor, box_at(x), 361), sensor, base_.pose.translation());
+      op_->AddScan(ScanWalls(sensor, box_at(x), 361), sensor, base_.pose.translation(), now_ + 0.1 * k);
     }
     return op_->Step(base_.pose, {1.0, 0.0, true}, now_, 0.0);
   };
@@ -239,6 +239,35 @@ TEST_F(OperatorTest, KeepsMoreDistanceToMovingObstacles) {
   EXPECT_NEAR(still.clearance_m, 0.9 - 0.025 * std::sqrt(2.0), 0.03);
   EXPECT_NEAR(moving.clearance_m, still.clearance_m - options_.moving_obstacle_margin_m, 0.03);
   EXPECT_LT(moving.free_time_s, still.free_time_s);
+}
+
+// A robot-sized box crossing 1.2 m ahead from the left at 0.75 m/s, still 0.4 m clear of the
+// straight path: extrapolated along its velocity it blocks the straight arc (stop mode, robot at
+// rest); without the extrapolation (prediction 0) the arc is free over its whole horizon. (Slower
+// than a cell per scan, the local map would not flag the box's cells moving.)
+TEST_F(OperatorTest, BlocksWhereAMovingObstacleIsGoing) {
+  const auto box = [](double x, double y) {
+    return std::vector<Segment>{{{x, y - 0.25}, {x, y + 0.25}}, {{x, y + 0.25}, {x + 0.5, y + 0.25}},
+                                {{x, y - 0.25}, {x + 0.5, y - 0.25}}, {{x + 0.5, y - 0.25}, {x + 0.5, y + 0.25}}};
+  };
+  const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
+  const auto decide = [&](double prediction_s) {
+    options_ = testing::ShippedOptions();
+    options_.moving_obstacle_prediction_s = prediction_s;
+    op_ = std::make_unique<Operator>(options_, tables_);
+    for (int k = 0; k < 8; ++k)
+      op_->AddScan(ScanWalls(sensor, box(1.2, 1.6 - 0.075 * k), 361), sensor, base_.pose.translation(),
+                   now_ + 0.1 * k);
+    return op_->Step(base_.pose, {1.0, 0.0, true}, now_ + 0.8, 0.0);
+  };
+  const OperatorDecision predicted = decide(1.0), static_only = decide(0.0);
+  ASSERT_EQ(op_->movingObstacles().size(), 1u);
+  EXPECT_TRUE(op_->movingObstacles()[0].has_velocity);
+  EXPECT_NEAR(op_->movingObstacles()[0].velocity.y(), -0.75, 0.15);
+  const Arc& straight = op_->arcTable().arcs()[static_cast<size_t>(op_->arcTable().NearestArc(1.0, 0.0))];
+  EXPECT_NEAR(static_only.free_time_s, straight.horizon_s, 1e-6);
+  EXPECT_LT(predicted.free_time_s, 0.5 * straight.horizon_s);
+  EXPECT_LT(predicted.command.linear_mps, static_only.command.linear_mps + 1e-12);
 }
 
 // A door of the hospital world (0.95 m in a 0.15 m wall) ahead, the request steering to a carrot
