@@ -54,12 +54,12 @@ function(_coop_register_exploration_tests)
       DEPENDENCIES ${targets})
   endforeach()
 endfunction()
-# In lockstep (speed 0) a run takes 20-60 s wall. Not in CI for now: in session 4 robots touched
-# (robot-robot contacts, 1-7 each) in 9 of 46 runs across strategies (global_utility 6 of 22,
-# multiwave 2 of 8, local_utility 1 of 7, the others 0 of 3 each), with the operator of session 3
-# and with its moving-obstacle tracker, with and without the mapper's teammate filter; session 3
-# had 0 in about 20 runs of the five. Issue 4/5's notes. Run them with
-# scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON (then scripts/test), or one by hand:
+# In lockstep (speed 0) a run takes 20-60 s wall. Not in CI for now: robots touched (robot-robot
+# contacts, 1-7 each) in 9 of 46 runs across strategies in session 4 (global_utility 6 of 22,
+# multiwave 2 of 8, local_utility 1 of 7, the others 0 of 3 each), and session 3's code (c6b5f99)
+# does the same (global_utility 1 of 6): the operator does not keep robots apart in every
+# encounter (issue 4). Run them with scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON (then scripts/test),
+# or one by hand:
 #   rostest coop_explore exploration.test strategy:=minpos
 option(COOP_FULL_SYSTEM_TESTS "Register the full-system exploration rostest for all 6 strategies" OFF)
 if(COOP_FULL_SYSTEM_TESTS)
