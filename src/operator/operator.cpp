@@ -276,9 +276,10 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     if (std::abs(q.x()) > reach || std::abs(q.y()) > reach) continue;
     const double distance = DistanceToFootprint(fp, Pose2D(), q);
     const double clearance = std::max(0.0, distance - cell_radius);
-    if (i < predicted_begin)  // (predictions have no clearance)
-      (q.x() >= fp.center_x_m ? front_clearance : rear_clearance) =
-          std::min(q.x() >= fp.center_x_m ? front_clearance : rear_clearance, clearance);
+    if (i < predicted_begin) {  // predictions have no clearance
+      double& side = q.x() >= fp.center_x_m ? front_clearance : rear_clearance;
+      side = std::min(side, clearance);
+    }
     // Cells already within the keep growth would block every arc from the start: for them the
     // rule is "no closer than now" (touching_). Cells within the selection growth are judged with
     // the keep growth only, else the robot could not start again next to a wall.
