@@ -38,6 +38,12 @@ moving_gate_distance_m: 0.4           # a cluster continues the track whose extr
 moving_history_s: 0.6                 # velocity: least-squares slope of the centroid over this window ...
 moving_min_history_s: 0.25            # ... once the track is this old
 moving_max_speed_mps: 1.0             # velocity estimates are clamped to this
+# Teammates known from their shared states (team_states): where the laser cannot see them.
+teammate_margin_m: 0.15               # a teammate's outline is grown by this (its pose is another robot's SLAM estimate)
+teammate_timeout_s: 1.0               # states older than this are ignored (navigators publish at 4 Hz)
+teammate_velocity_window_s: 1.0       # a teammate's velocity: its pose change over this window ...
+teammate_min_velocity_span_s: 0.4     # ... once the states in it span this long
+teammate_max_speed_mps: 1.0           # velocity estimates are clamped to this
 
 # Speed selection.
 control_period_s: 0.1                 # time between steps (the scan period)

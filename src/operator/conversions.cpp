@@ -64,6 +64,15 @@ std::optional<Pose2D> FromTransform(const geometry_msgs::Transform& msg, std::st
   return pose;
 }
 
+std::optional<Pose2D> FromRobotStatePose(const coop_explore::RobotState& msg, std::string* reason) {
+  const Pose2D pose{msg.pose.x, msg.pose.y, msg.pose.theta};
+  if (!pose.isFinite() || !std::isfinite(msg.header.stamp.toSec())) {
+    *reason = "state of robot " + std::to_string(msg.robot_id) + " is not finite";
+    return std::nullopt;
+  }
+  return pose;
+}
+
 geometry_msgs::Twist ToTwist(const VelocityCommand& command) {
   geometry_msgs::Twist twist;
   twist.linear.x = command.linear_mps;

@@ -12,6 +12,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "coop_explore/Command.h"
+#include "coop_explore/RobotState.h"
 #include "coop_explore/operator/operator.h"
 
 // Message <-> core conversions of the operator node. Nothing here throws or aborts on bad input:
@@ -29,6 +30,9 @@ std::optional<DesiredMotion> FromCommand(const coop_explore::Command& msg, std::
 
 // A planar pose from a transform (yaw of the rotation); nullopt if not finite.
 std::optional<Pose2D> FromTransform(const geometry_msgs::Transform& msg, std::string* reason);
+
+// A teammate's pose (base_link in map) from its shared state; nullopt if not finite.
+std::optional<Pose2D> FromRobotStatePose(const coop_explore::RobotState& msg, std::string* reason);
 
 geometry_msgs::Twist ToTwist(const VelocityCommand& command);
 

@@ -169,6 +169,20 @@ std::vector<Eigen::Vector2d> LocalMap::OccupiedCentres() const {
   return centres;
 }
 
+std::vector<Eigen::Vector2d> LocalMap::UnknownEdgeCentres() const {
+  std::vector<Eigen::Vector2d> centres;
+  const GridGeometry& g = cells_.geometry;
+  const auto known = [&](int cx, int cy) {
+    return g.contains(cx, cy) && cells_.cells[static_cast<size_t>(g.index(cx, cy))] != kUnknownCell;
+  };
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx)
+      if (cells_.cells[static_cast<size_t>(g.index(cx, cy))] == kUnknownCell &&
+          (known(cx - 1, cy) || known(cx + 1, cy) || known(cx, cy - 1) || known(cx, cy + 1)))
+        centres.push_back(g.cellToWorld(cx, cy));
+  return centres;
+}
+
 std::vector<Eigen::Vector2d> LocalMap::MovingCentres() const {
   std::vector<Eigen::Vector2d> centres;
   const GridGeometry& g = cells_.geometry;
@@ -193,6 +207,12 @@ std::vector<LocalMap::Hit> LocalMap::LatestHits() const {
 void LocalMap::MarkOccupied(const Eigen::Vector2d& point) {
   const int index = cells_.geometry.worldToIndex(point);
   if (index >= 0) cells_.cells[static_cast<size_t>(index)] = kOccupiedCell;
+}
+
+void LocalMap::MarkFreeIfUnknown(const Eigen::Vector2d& point) {
+  const int index = cells_.geometry.worldToIndex(point);
+  if (index >= 0 && cells_.cells[static_cast<size_t>(index)] == kUnknownCell)
+    cells_.cells[static_cast<size_t>(index)] = kFreeCell;
 }
 
 }  // namespace op

@@ -3,7 +3,7 @@
 coop_add_library(coop_operator
   SOURCES src/operator/footprint.cpp src/operator/local_map.cpp src/operator/arc_table.cpp
           src/operator/operator.cpp src/operator/parameters.cpp
-          src/operator/moving_obstacle_tracker.cpp
+          src/operator/moving_obstacle_tracker.cpp src/operator/teammate_tracker.cpp
   LIBS coop_common ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(coop_operator PRIVATE ${OpenCV_INCLUDE_DIRS})
 
@@ -15,6 +15,7 @@ coop_add_unit_test(test_operator
   SOURCES test/unit/operator/footprint_test.cpp test/unit/operator/local_map_test.cpp
           test/unit/operator/arc_table_test.cpp test/unit/operator/operator_test.cpp
           test/unit/operator/parameters_test.cpp test/unit/operator/moving_obstacle_tracker_test.cpp
+          test/unit/operator/teammate_tracker_test.cpp
   LIBS coop_operator yaml-cpp)
 
 coop_add_bench(operator SOURCES test/bench/operator_bench.cpp LIBS coop_operator)

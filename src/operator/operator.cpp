@@ -1,6 +1,7 @@
 #include "coop_explore/operator/operator.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -31,6 +32,7 @@ double Clamp1(double x) { return std::isfinite(x) ? std::clamp(x, -1.0, 1.0) : 0
 std::vector<std::string> OperatorOptions::Validate() const {
   std::vector<std::string> problems = local_map.Validate();
   for (const std::string& p : moving.Validate()) problems.push_back(p);
+  for (const std::string& p : teammates.Validate()) problems.push_back(p);
   ArcTableOptions table = arcs;
   table.obstacle_radius_m = 0.0;  // derived below, checked here
   for (const std::string& p : table.Validate()) problems.push_back(p);
@@ -51,6 +53,7 @@ std::vector<std::string> OperatorOptions::Validate() const {
   RequireRange(moving_obstacle_margin_m, 0.0, 1.0, "moving_obstacle_margin_m", &problems);
   RequireRange(moving_obstacle_prediction_s, 0.0, 5.0, "moving_obstacle_prediction_s", &problems);
   RequireRange(moving_obstacle_min_speed_mps, 0.0, 5.0, "moving_obstacle_min_speed_mps", &problems);
+  RequireRange(teammate_margin_m, 0.0, 1.0, "teammate_margin_m", &problems);
   RequireRange(stuck_time_s, 0.1, 1e4, "stuck_time_s", &problems);
   RequireRange(progress_distance_m, 1e-3, 10.0, "progress_distance_m", &problems);
   RequireRange(progress_angle_rad, 1e-3, M_PI, "progress_angle_rad", &problems);
@@ -97,7 +100,40 @@ ScanInsertResult Operator::AddScan(const LaserScan2D& scan, const Pose2D& sensor
   local_map_.Follow(robot_position);
   const ScanInsertResult result = local_map_.Insert(scan, sensor_pose);
   tracker_.Update(local_map_.LatestHits(), stamp_s);
+  latest_scan_ = scan;
+  latest_sensor_pose_ = sensor_pose;
+  have_scan_ = true;
   return result;
+}
+
+bool Operator::HiddenFromLaser(const Eigen::Vector2d& point) const {
+  if (!have_scan_ || latest_scan_.ranges.empty() || latest_scan_.angle_increment_rad == 0.0) return true;
+  const Eigen::Vector2d q = latest_sensor_pose_.inverse() * point;
+  const double bearing = std::atan2(q.y(), q.x());
+  const double beam = std::round((bearing - latest_scan_.angle_min_rad) / latest_scan_.angle_increment_rad);
+  if (beam < 0.0 || beam >= static_cast<double>(latest_scan_.ranges.size())) return true;  // out of view
+  const double range = latest_scan_.ranges[static_cast<size_t>(beam)];
+  if (std::isnan(range) || range < latest_scan_.range_min_m) return true;  // invalid: no evidence
+  // A no-return beam (+inf, or at range_max) saw free space up to range_max.
+  const double seen_free_to = range >= latest_scan_.range_max_m ? latest_scan_.range_max_m : range;
+  return seen_free_to <= q.norm() + local_map_.geometry().resolution_m;
+}
+
+void Operator::AppendTeammateOutline(const Pose2D& pose, double grow_m, double spacing_m,
+                                     bool hidden_only, std::vector<Eigen::Vector2d>* points) const {
+  Footprint grown = options_.arcs.footprint;
+  grown.length_m += 2.0 * grow_m;
+  grown.width_m += 2.0 * grow_m;
+  const std::array<Eigen::Vector2d, 4> corners = FootprintCorners(grown, pose);
+  for (size_t k = 0; k < corners.size(); ++k) {
+    const Eigen::Vector2d& a = corners[k];
+    const Eigen::Vector2d& b = corners[(k + 1) % corners.size()];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing_m)));
+    for (int i = 0; i < steps; ++i) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / steps);
+      if (!hidden_only || HiddenFromLaser(p)) points->push_back(p);
+    }
+  }
 }
 
 double Operator::ElapsedSinceLastStep(double now_s) const {
@@ -215,6 +251,29 @@ void Operator::NoCloserTimes(const std::vector<std::pair<Eigen::Vector2d, double
   }
 }
 
+void Operator::LimitReversingToSeenGround(const Pose2D& robot_pose, const Pose2D& to_robot, double reach) {
+  const Footprint& fp = options_.arcs.footprint;
+  // The robot stands on free ground, seen or not.
+  const double cell = local_map_.geometry().resolution_m;
+  const double outer = fp.OuterRadius();
+  for (double dx = -outer; dx <= outer; dx += 0.5 * cell)
+    for (double dy = -outer; dy <= outer; dy += 0.5 * cell) {
+      const Eigen::Vector2d p = robot_pose * Eigen::Vector2d(dx, dy);
+      if (DistanceToFootprint(fp, robot_pose, p) <= 0.0) local_map_.MarkFreeIfUnknown(p);
+    }
+  unseen_points_.clear();
+  unseen_touching_.clear();
+  for (const Eigen::Vector2d& centre : local_map_.UnknownEdgeCentres()) {
+    const Eigen::Vector2d q = to_robot * centre;
+    if (q.x() >= fp.center_x_m || std::abs(q.x()) > reach || std::abs(q.y()) > reach) continue;
+    const double distance = DistanceToFootprint(fp, Pose2D(), q);
+    if (distance <= table_->startBlockingDistance())
+      unseen_touching_.push_back({q, distance});
+    else
+      unseen_points_.push_back(q);
+  }
+}
+
 OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& request, double now_s,
                                 double prediction_s) {
   const double dt = ElapsedSinceLastStep(now_s);
@@ -254,18 +313,42 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
                                           Eigen::Vector2d(std::cos(angle), std::sin(angle)));
       }
   }
-  const size_t predicted_begin = obstacles_.size();
+  const double resolution = local_map_.geometry().resolution_m;
   const double horizon_s = options_.moving_obstacle_prediction_s + latency_s_;
+  // Teammates known from their states: only what the laser cannot see now (see SetTeammates).
+  const double teammate_reach = table_->reach_m() + fp.OuterRadius() + options_.teammate_margin_m;
+  const auto near = [&](const TeammateBody& body, double travel_m) {
+    return (body.pose.translation() - predicted.translation()).norm() <= teammate_reach + travel_m;
+  };
+  for (const TeammateBody& body : teammates_)
+    if (near(body, 0.0)) AppendTeammateOutline(body.pose, options_.teammate_margin_m, resolution, true, &obstacles_);
+  const size_t predicted_begin = obstacles_.size();
   bool oncoming = false;  // something moves towards the robot from ahead, within the table's reach
+  const auto approaches_from_ahead = [&](const Eigen::Vector2d& position, const Eigen::Vector2d& velocity) {
+    const Eigen::Vector2d q = to_robot * position;
+    const Eigen::Vector2d v = to_robot * (position + velocity) - q;  // rotated only
+    return q.x() > 0.0 && q.norm() < table_->reach_m() && -v.dot(q.normalized()) >= options_.moving_obstacle_min_speed_mps;
+  };
+  // A teammate on the move blocks where it goes, with its outline (the state tells its velocity
+  // before the laser's tracker has one), one copy every two cells of travel.
+  for (const TeammateBody& body : teammates_) {
+    const double speed = body.velocity.norm();
+    if (!body.has_velocity || speed < options_.moving_obstacle_min_speed_mps || horizon_s <= 0.0) continue;
+    if (!near(body, speed * horizon_s)) continue;
+    oncoming |= approaches_from_ahead(body.pose.translation(), body.velocity);
+    const int steps = static_cast<int>(std::ceil(speed * horizon_s / (2.0 * resolution)));
+    for (int k = 1; k <= steps; ++k) {
+      const Eigen::Vector2d shift = body.velocity * (horizon_s * k / steps);
+      AppendTeammateOutline(Pose2D{body.pose.x + shift.x(), body.pose.y + shift.y(), body.pose.theta},
+                            options_.teammate_margin_m, resolution, false, &obstacles_);
+    }
+  }
   for (const MovingObstacle& obstacle : tracker_.obstacles()) {
     const double speed = obstacle.velocity.norm();
     if (!obstacle.has_velocity || speed < options_.moving_obstacle_min_speed_mps) continue;
-    const Eigen::Vector2d q = to_robot * obstacle.centroid;
-    const Eigen::Vector2d v = to_robot * (obstacle.centroid + obstacle.velocity) - q;  // rotated only
-    if (q.x() > 0.0 && q.norm() < table_->reach_m() && -v.dot(q.normalized()) >= options_.moving_obstacle_min_speed_mps)
-      oncoming = true;
+    oncoming |= approaches_from_ahead(obstacle.centroid, obstacle.velocity);
     if (horizon_s <= 0.0) continue;
-    const int steps = static_cast<int>(std::ceil(speed * horizon_s / local_map_.geometry().resolution_m));
+    const int steps = static_cast<int>(std::ceil(speed * horizon_s / resolution));
     for (int k = 1; k <= steps; ++k) {
       const Eigen::Vector2d shift = obstacle.velocity * (horizon_s * k / steps);
       for (const Eigen::Vector2d& centre : obstacle.cells) obstacles_.push_back(centre + shift);
@@ -290,6 +373,7 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     points_.push_back(q);
     (distance <= select_table_->startBlockingDistance() ? band_points_ : far_points_).push_back(q);
   }
+  LimitReversingToSeenGround(robot_pose, to_robot, reach);
   table_->FreeTimes(points_, &free_time_s_);
   select_table_->FreeTimes(far_points_, &select_free_s_);
   table_->FreeTimes(band_points_, &band_free_s_);
@@ -301,6 +385,19 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
       select_free_s_[a] = std::min(select_free_s_[a], band_free_s_[a]);
       free_time_s_[a] = std::min(free_time_s_[a], band_free_s_[a]);
     }
+  }
+  if (!unseen_points_.empty() || !unseen_touching_.empty()) {
+    table_->FreeTimes(unseen_points_, &unseen_free_s_);
+    if (!unseen_touching_.empty()) {
+      NoCloserTimes(unseen_touching_, &band_free_s_);
+      for (size_t a = 0; a < unseen_free_s_.size(); ++a) unseen_free_s_[a] = std::min(unseen_free_s_[a], band_free_s_[a]);
+    }
+    const std::vector<Arc>& all = table_->arcs();
+    for (size_t a = 0; a < all.size(); ++a)
+      if (all[a].linear_mps < 0.0) {
+        free_time_s_[a] = std::min(free_time_s_[a], unseen_free_s_[a]);
+        select_free_s_[a] = std::min(select_free_s_[a], unseen_free_s_[a]);
+      }
   }
 
   const std::vector<Arc>& arcs = table_->arcs();
@@ -409,6 +506,8 @@ void Operator::Commit(const OperatorDecision& decision, double now_s) {
 void Operator::Reset() {
   local_map_.Clear();
   tracker_.Reset();
+  teammates_.clear();
+  have_scan_ = false;
   last_command_ = {};
   last_arc_ = -1;
   last_scale_ = 0.0;

@@ -16,6 +16,7 @@
 
 #include "conversions.h"
 #include "coop_explore/Command.h"
+#include "coop_explore/RobotState.h"
 #include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/operator/operator.h"
 #include "coop_explore/operator/parameters.h"
@@ -32,6 +33,7 @@ constexpr size_t kPendingScans = 5;
 constexpr double kPendingRetryS = 0.05;
 
 struct Frames {
+  std::string map;  // the team's frame of the shared states
   std::string odom;
   std::string base;
 };
@@ -39,11 +41,13 @@ struct Frames {
 class OperatorNode {
  public:
   OperatorNode(ros::NodeHandle nh, const OperatorParameters& params, const Frames& frames,
-               std::unique_ptr<Operator> core)
+               std::unique_ptr<Operator> core, int robot_id)
       : nh_(nh),
         params_(params),
         frames_(frames),
+        robot_id_(robot_id),
         core_(std::move(core)),
+        teammates_(params.core.teammates),
         // The listener fills the buffer from the node's own callback queue (no thread of its
         // own), so a tf message is in the buffer before OnTf below sees the same message.
         listener_(buffer_, nh_, /*spin_thread=*/false) {
@@ -55,6 +59,8 @@ class OperatorNode {
     cmd_sub_ = nh_.subscribe(topics::kCommand, 5, &OperatorNode::OnCommand, this,
                              ros::TransportHints().tcpNoDelay());
     scan_sub_ = nh_.subscribe(topics::kScan, 5, &OperatorNode::OnScanMessage, this,
+                              ros::TransportHints().tcpNoDelay());
+    team_sub_ = nh_.subscribe(topics::kTeamStates, 50, &OperatorNode::OnTeamState, this,
                               ros::TransportHints().tcpNoDelay());
     tf_sub_ = nh_.subscribe("/tf", 50, &OperatorNode::OnTf, this, ros::TransportHints().tcpNoDelay());
     tf_static_sub_ = nh_.subscribe("/tf_static", 50, &OperatorNode::OnTf, this);
@@ -76,6 +82,34 @@ class OperatorNode {
     desired_ = *desired;
     last_command_time_ = ros::Time::now();
     have_command_ = true;
+  }
+
+  void OnTeamState(const coop_explore::RobotState::ConstPtr& msg) {
+    if (static_cast<int>(msg->robot_id) == robot_id_) return;
+    std::string reason;
+    const std::optional<Pose2D> pose = FromRobotStatePose(*msg, &reason);
+    if (!pose) {
+      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a team state: %s", reason.c_str());
+      return;
+    }
+    teammates_.Add(static_cast<int>(msg->robot_id), *pose, msg->header.stamp.toSec());
+  }
+
+  // The teammates in odom now; none (laser only) while map -> odom is unknown.
+  std::vector<TeammateBody> Teammates(const ros::Time& now) {
+    std::string reason;
+    std::optional<Pose2D> odom_from_map;
+    try {
+      odom_from_map = FromTransform(buffer_.lookupTransform(frames_.odom, frames_.map, ros::Time(0)).transform, &reason);
+    } catch (const tf2::TransformException& e) {
+      reason = e.what();
+    }
+    if (!odom_from_map) {
+      ROS_DEBUG_THROTTLE(kWarnPeriodS, "operator: teammates ignored, no %s -> %s: %s", frames_.map.c_str(),
+                         frames_.odom.c_str(), reason.c_str());
+      return {};
+    }
+    return teammates_.Bodies(now.toSec(), *odom_from_map);
   }
 
   // Scans wait in pending_ until their tf (odom -> laser and odom -> base at the stamp) is in.
@@ -130,6 +164,7 @@ class OperatorNode {
     if (now < last_step_time_) {  // simulated time went backwards (a reset): start over
       ROS_WARN("operator: time moved backwards, resetting the local map");
       core_->Reset();
+      teammates_.Reset();
       buffer_.clear();
     }
     std::string reason;
@@ -166,6 +201,7 @@ class OperatorNode {
     }
     const double prediction_s =
         std::max(0.0, (now - msg->header.stamp).toSec()) + params_.node.command_latency_s;
+    core_->SetTeammates(Teammates(now));
     const OperatorDecision decision = core_->Step(*robot, desired, now.toSec(), prediction_s);
     last_scan_time_ = now;
     last_step_time_ = now;
@@ -206,10 +242,12 @@ class OperatorNode {
   ros::NodeHandle nh_;
   const OperatorParameters params_;
   const Frames frames_;
+  const int robot_id_;
   std::unique_ptr<Operator> core_;
+  TeammateTracker teammates_;
   tf2_ros::Buffer buffer_;
   tf2_ros::TransformListener listener_;
-  ros::Subscriber scan_sub_, cmd_sub_, tf_sub_, tf_static_sub_;
+  ros::Subscriber scan_sub_, cmd_sub_, team_sub_, tf_sub_, tf_static_sub_;
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending_;
   ros::WallTimer pending_timer_;
   ros::Publisher cmd_vel_pub_, stuck_pub_, marker_pub_;
@@ -224,7 +262,7 @@ class OperatorNode {
 
 // Reads every private parameter into `params`; returns the problems (unknown names included).
 std::vector<std::string> ReadParameters(const ros::NodeHandle& pnh, OperatorParameters* params) {
-  static const std::vector<std::string> kNodeOnly = {"robot_id", "odom_frame", "base_frame"};
+  static const std::vector<std::string> kNodeOnly = {"robot_id", "map_frame", "odom_frame", "base_frame"};
   std::vector<std::string> problems;
   std::vector<std::string> names;
   ros::param::getParamNames(names);
@@ -254,6 +292,7 @@ int Run(int argc, char** argv) {
   int robot_id = 0;
   if (!pnh.getParam("robot_id", robot_id)) nh.param("robot_id", robot_id, 0);
   Frames frames;
+  pnh.param<std::string>("map_frame", frames.map, "map");
   pnh.param<std::string>("odom_frame", frames.odom, "robot_" + std::to_string(robot_id) + "/odom");
   pnh.param<std::string>("base_frame", frames.base, "robot_" + std::to_string(robot_id) + "/base_link");
 
@@ -268,7 +307,7 @@ int Run(int argc, char** argv) {
   ROS_INFO("operator: robot %d, frames %s -> %s, %zu arcs, lookup of %zu entries", robot_id,
            frames.odom.c_str(), frames.base.c_str(), core->arcTable().arcs().size(),
            core->arcTable().entryCount());
-  OperatorNode node(nh, params, frames, std::move(core));
+  OperatorNode node(nh, params, frames, std::move(core), robot_id);
   ros::spin();
   return 0;
 }

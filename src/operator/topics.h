@@ -10,6 +10,7 @@ constexpr char kCommand[] = "cmd";             // coop_explore/Command, from the
 constexpr char kScan[] = "base_scan";          // sensor_msgs/LaserScan
 constexpr char kCmdVel[] = "cmd_vel";          // geometry_msgs/Twist, to the base
 constexpr char kStuck[] = "stuck";             // std_msgs/Bool, latched, on change
+constexpr char kTeamStates[] = "team_states";  // coop_explore/RobotState, the team's (gateway)
 constexpr char kMarkers[] = "operator_markers";  // visualization_msgs/MarkerArray
 
 }  // namespace topics

@@ -76,6 +76,9 @@ class LocalMap {
   const GridGeometry& geometry() const { return cells_.geometry; }
   // Centres (odom) of all occupied cells.
   std::vector<Eigen::Vector2d> OccupiedCentres() const;
+  // Centres (odom) of the unknown cells next to (4-neighbour) a known one: the edge of what the
+  // laser has seen. The operator does not drive backwards across it (the laser looks ahead only).
+  std::vector<Eigen::Vector2d> UnknownEdgeCentres() const;
   // Centres (odom) of the occupied cells flagged moving (a subset of OccupiedCentres()).
   std::vector<Eigen::Vector2d> MovingCentres() const;
   // The cells the latest scan hit, in beam order (a cell hit by consecutive beams once): the
@@ -95,6 +98,9 @@ class LocalMap {
   // Marks the cell holding `point` (odom) occupied, if it is inside the window (for tests and for
   // obstacles known from other sources).
   void MarkOccupied(const Eigen::Vector2d& point);
+  // Marks the cell holding `point` (odom) free if it is unknown and inside the window (the ground
+  // the robot stands on; tests).
+  void MarkFreeIfUnknown(const Eigen::Vector2d& point);
 
  private:
   // Flags the cell just hit moving if the previous map saw it free and no static occupied cell is

@@ -12,6 +12,7 @@
 #include "coop_explore/operator/arc_table.h"
 #include "coop_explore/operator/local_map.h"
 #include "coop_explore/operator/moving_obstacle_tracker.h"
+#include "coop_explore/operator/teammate_tracker.h"
 
 namespace coop_explore {
 namespace op {
@@ -19,6 +20,7 @@ namespace op {
 struct OperatorOptions {
   LocalMapOptions local_map;
   MovingObstacleTrackerOptions moving;
+  TeammateTrackerOptions teammates;  // read by the node, which keeps the TeammateTracker
   // Footprint, velocity limits and the candidate arcs. arcs.obstacle_radius_m is derived (the
   // local map cell's half-diagonal plus safety_margin_m) and overwritten by the constructor.
   ArcTableOptions arcs;
@@ -29,6 +31,9 @@ struct OperatorOptions {
   double moving_obstacle_prediction_s = 1.0;   // a moving obstacle's cells are extrapolated along
                                                // its velocity this far (plus the command's delay)
   double moving_obstacle_min_speed_mps = 0.1;  // slower estimates are not extrapolated (jitter)
+  double teammate_margin_m = 0.15;             // a teammate known from its state (SetTeammates):
+                                               // its outline grown by this (its pose in this
+                                               // robot's map is two SLAM estimates apart)
   // Pioneer 3-AT firmware (ARIA) defaults, the same as the simulator's robot model.
   double max_linear_acceleration_mps2 = 0.3;
   double max_angular_acceleration_rps2 = 100.0 * M_PI / 180.0;
@@ -126,7 +131,15 @@ class Operator {
   // A step without fresh sensor data: brakes along the current arc within the limits.
   OperatorDecision Brake(double now_s);
 
-  // Forgets the map, the motion state and the stuck state.
+  // The teammates known from their shared states (odom, extrapolated to the coming steps' time;
+  // the same footprint as this robot), used by the steps until replaced. Their outlines, grown by
+  // teammate_margin_m, are obstacles where the latest scan did not see free space (behind the
+  // robot, outside the laser's field of view, hidden): turning in place or backing off must not
+  // swing into a robot the laser cannot see. Those with a velocity also block where they go, as
+  // moving obstacles do, seen or not: their state tells it before the laser's tracker can.
+  void SetTeammates(std::vector<TeammateBody> teammates) { teammates_ = std::move(teammates); }
+
+  // Forgets the map, the motion state, the stuck state and the teammates.
   void Reset();
 
   const LocalMap& localMap() const { return local_map_; }
@@ -152,12 +165,26 @@ class Operator {
   OperatorDecision BrakeAlongLastArc(double dt_s) const;
   void UpdateStuck(const Pose2D& robot_pose, const DesiredMotion& desired, double now_s);
   void Commit(const OperatorDecision& decision, double now_s);
+  // The laser looks ahead only: backwards the robot drives only over ground it has seen (or stood
+  // on). Collects the edge of the unseen ground behind the robot (base_link at `to_robot`'s
+  // inverse) within `reach` into unseen_points_ / unseen_touching_, which bound the reverse arcs.
+  void LimitReversingToSeenGround(const Pose2D& robot_pose, const Pose2D& to_robot, double reach);
+  // False when the latest scan saw `point` (odom) free: a beam at its bearing reached past it.
+  bool HiddenFromLaser(const Eigen::Vector2d& point) const;
+  // Appends the outline of a teammate's footprint at `pose` (odom), grown by `grow_m`, sampled
+  // every `spacing_m`; only the hidden points when `hidden_only`.
+  void AppendTeammateOutline(const Pose2D& pose, double grow_m, double spacing_m, bool hidden_only,
+                             std::vector<Eigen::Vector2d>* points) const;
 
   const OperatorOptions options_;
   std::shared_ptr<const ArcTable> table_;         // "keep"
   std::shared_ptr<const ArcTable> select_table_;  // "select"
   LocalMap local_map_;
   MovingObstacleTracker tracker_;
+  std::vector<TeammateBody> teammates_;
+  LaserScan2D latest_scan_;  // the latest scan and its sensor pose (odom), for HiddenFromLaser
+  Pose2D latest_sensor_pose_;
+  bool have_scan_ = false;
 
   VelocityCommand last_command_;
   int last_arc_ = -1;
@@ -175,6 +202,9 @@ class Operator {
   std::vector<Eigen::Vector2d> obstacles_, points_, band_points_, far_points_;
   std::vector<std::pair<Eigen::Vector2d, double>> touching_;
   std::vector<double> free_time_s_, select_free_s_, band_free_s_;
+  std::vector<Eigen::Vector2d> unseen_points_;  // base_link: the unseen ground's edge behind
+  std::vector<std::pair<Eigen::Vector2d, double>> unseen_touching_;
+  std::vector<double> unseen_free_s_;
 };
 
 }  // namespace op

@@ -1,5 +1,6 @@
 #include "coop_explore/operator/operator.h"
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "coop_explore/common/unicycle.h"
+#include "coop_explore/operator/footprint.h"
 #include "test_helpers.h"
 
 namespace coop_explore {
@@ -179,10 +181,12 @@ TEST_F(OperatorTest, BoxedInIsStuckThenEscapesBackwards) {
   // A dead end: walls left, right and ahead, open behind. The request keeps pushing ahead.
   const std::vector<Segment> dead_end = {
       {{-1.0, 0.40}, {0.55, 0.40}}, {{-1.0, -0.40}, {0.55, -0.40}}, {{0.55, -0.40}, {0.55, 0.40}}};
-  // The laser does not see behind the robot: seed the map with the walls alongside.
+  // The laser does not see behind the robot: seed the map with the walls alongside and the way
+  // in (it came in driving forwards, so it saw that ground).
   for (double x = -1.0; x <= 0.55; x += 0.02) {
     op_->mutableLocalMap()->MarkOccupied({x, 0.40});
     op_->mutableLocalMap()->MarkOccupied({x, -0.40});
+    for (double y = -0.38; y <= 0.38; y += 0.02) op_->mutableLocalMap()->MarkFreeIfUnknown({x, y});
   }
   bool was_stuck = false, escaped = false;
   double min_x = 0.0;
@@ -268,6 +272,108 @@ TEST_F(OperatorTest, BlocksWhereAMovingObstacleIsGoing) {
   EXPECT_NEAR(static_only.free_time_s, straight.horizon_s, 1e-6);
   EXPECT_LT(predicted.free_time_s, 0.5 * straight.horizon_s);
   EXPECT_LT(predicted.command.linear_mps, static_only.command.linear_mps + 1e-12);
+}
+
+// Whether the footprints of two robots overlap (the simulator's contact), checked on a dense
+// sampling of one outline against the other rectangle.
+bool FootprintsTouch(const Footprint& fp, const Pose2D& a, const Pose2D& b) {
+  const std::array<Eigen::Vector2d, 4> corners = FootprintCorners(fp, b);
+  for (size_t k = 0; k < 4; ++k)
+    for (int i = 0; i < 50; ++i) {
+      const Eigen::Vector2d p = corners[k] + (corners[(k + 1) % 4] - corners[k]) * (i / 50.0);
+      if (DistanceToFootprint(fp, a, p) <= 0.0) return true;
+    }
+  return false;
+}
+
+// A teammate right behind the robot, where the 180 deg laser does not look, known only from its
+// state; the request is to turn in place, whose corners would swing into it. With the teammate
+// the robot never touches it (and turns much less); without, it turns round (and would hit it).
+TEST_F(OperatorTest, DoesNotTurnIntoATeammateBehindIt) {
+  const std::vector<Segment> room = {{{3.0, -3.0}, {3.0, 3.0}}, {{-3.0, 2.9}, {3.0, 2.9}}, {{-3.0, -2.9}, {3.0, -2.9}}};
+  const Pose2D teammate{-0.66, 0.05, 0.0};
+  const auto turn = [&](bool known) {
+    SetUp();
+    base_ = Base{};
+    double turned = 0.0;
+    bool touched = false;
+    for (int i = 0; i < 40; ++i) {
+      TeammateBody body;
+      body.pose = teammate;
+      op_->SetTeammates(known ? std::vector<TeammateBody>{body} : std::vector<TeammateBody>{});
+      const double before = base_.pose.theta;
+      Drive({0.0, 1.0, false}, 1, &room);
+      turned += std::abs(NormalizeAngle(base_.pose.theta - before));
+      touched |= FootprintsTouch(options_.arcs.footprint, base_.pose, teammate);
+    }
+    return std::make_pair(turned, touched);
+  };
+  const auto [turned_known, touched_known] = turn(true);
+  const auto [turned_blind, touched_blind] = turn(false);
+  EXPECT_FALSE(touched_known);
+  EXPECT_TRUE(touched_blind);  // the geometry is right: blind, the turn hits the teammate
+  EXPECT_GT(turned_blind, 1.0);
+  EXPECT_LT(turned_known, 0.5 * turned_blind);
+}
+
+// A teammate's state says it is 1 m ahead, but the laser sees free space there (its pose in this
+// robot's map is off, or it has gone): the scan wins, the robot drives on as without the state.
+TEST_F(OperatorTest, TheLaserOverridesATeammateStateInItsView) {
+  const std::vector<Segment> far_wall = {{{6.0, -3.0}, {6.0, 3.0}}};
+  const auto drive = [&](bool known) {
+    SetUp();
+    base_ = Base{};
+    TeammateBody body;
+    body.pose = Pose2D{1.0, 0.0, M_PI};
+    if (known) op_->SetTeammates({body});
+    return Drive({1.0, 0.0, false}, 10, &far_wall).back().command;
+  };
+  const VelocityCommand with_state = drive(true), without = drive(false);
+  EXPECT_GT(without.linear_mps, 0.25);
+  EXPECT_DOUBLE_EQ(with_state.linear_mps, without.linear_mps);
+  EXPECT_DOUBLE_EQ(with_state.angular_rps, without.angular_rps);
+}
+
+// A teammate crossing 1.2 m ahead from the left at 0.75 m/s, known from its state only (the
+// laser sees free space everywhere): where it is going blocks the straight arc (stop mode, robot
+// at rest), where it is (seen free) does not.
+TEST_F(OperatorTest, BlocksWhereATeammateIsGoing) {
+  const std::vector<Segment> far_wall = {{{6.0, -3.0}, {6.0, 3.0}}};
+  const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
+  const auto decide = [&](bool moving) {
+    SetUp();
+    op_->AddScan(ScanWalls(sensor, far_wall, 361), sensor, base_.pose.translation(), now_);
+    TeammateBody body;
+    body.pose = Pose2D{1.45, 1.3, -M_PI / 2.0};
+    body.velocity = Eigen::Vector2d(0.0, -0.75);
+    body.has_velocity = moving;
+    op_->SetTeammates({body});
+    return op_->Step(base_.pose, {1.0, 0.0, true}, now_, 0.0);
+  };
+  const OperatorDecision crossing = decide(true), standing = decide(false);
+  const Arc& straight = op_->arcTable().arcs()[static_cast<size_t>(op_->arcTable().NearestArc(1.0, 0.0))];
+  EXPECT_NEAR(standing.free_time_s, straight.horizon_s, 1e-6);
+  EXPECT_LT(crossing.free_time_s, 0.5 * straight.horizon_s);
+}
+
+// The laser looks ahead only: ground behind the robot that it never saw may hold a wall. Asked
+// to back off (avoid mode) it does not; once that ground is known free, it does.
+TEST_F(OperatorTest, NeverBacksIntoGroundItHasNotSeen) {
+  const std::vector<Segment> far_wall = {{{4.0, -3.0}, {4.0, 3.0}}};
+  double min_unseen = 1.0;
+  for (const OperatorDecision& d : Drive({-1.0, 0.0, false}, 20, &far_wall))
+    min_unseen = std::min(min_unseen, d.command.linear_mps);
+  EXPECT_GE(min_unseen, 0.0);
+  EXPECT_NEAR(base_.pose.x, 0.0, 0.02);
+  SetUp();
+  base_ = Base{};
+  for (double x = -2.5; x <= 0.0; x += 0.02)
+    for (double y = -1.0; y <= 1.0; y += 0.02) op_->mutableLocalMap()->MarkFreeIfUnknown({x, y});
+  double min_seen = 1.0;
+  for (const OperatorDecision& d : Drive({-1.0, 0.0, false}, 20, &far_wall))
+    min_seen = std::min(min_seen, d.command.linear_mps);
+  EXPECT_LT(min_seen, -0.1);
+  EXPECT_LT(base_.pose.x, -0.1);
 }
 
 // A door of the hospital world (0.95 m in a 0.15 m wall) ahead, the request steering to a carrot
