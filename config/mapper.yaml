@@ -32,6 +32,8 @@ matcher_normal_max_chord_m: 0.4  # [m] a scan point's normal comes from its two 
 graph_max_iterations: 30  # [1] Levenberg-Marquardt iterations per optimisation
 graph_loop_closure_loss_scale: 1.0  # [sigma] scale of the Cauchy loss on loop-closure edges
 graph_function_tolerance: 0.0001  # [1] relative cost change at which an optimisation stops (1e-4: 2-3 iterations after a small closure on a 3,000-keyframe graph)
+graph_large_graph_free_nodes: 1500  # [keyframes] solves freeing at least this many poses stop after the first step that lowered the cost by less than graph_large_graph_step_tolerance
+graph_large_graph_step_tolerance: 0.001  # [1] relative cost decrease of such a step; the step is kept (the function tolerance computes one more step, about 13 ms at 3,000 keyframes, and discards it); 0 = off
 
 # Front end
 local_map_keyframes: 8  # [keyframes] a new keyframe is matched against this many neighbouring keyframes (by seq) of its robot
@@ -79,6 +81,7 @@ region_radius_m: 6.0  # [m] the optimisation after closures first frees only the
 region_max_boundary_chi2: 9.0  # [-] if the region's solve raised the chi2 of an odometry or match edge between it and the rest by more than this, the whole graph is optimised after it
 region_min_keyframes: 1500  # [keyframes] smaller graphs are always optimised whole (cheap; regions alone made small graphs' intermediate estimates, and so the final map, worse)
 regrid_tolerance_m: 0.05  # [m] keyframes an optimisation moved by less than this (translation + turn x longest beam) keep their cells; the others are redrawn, batched, when the map is next asked for
+regrid_rebuild_fraction: 0.5  # [-] when more than this fraction of the keyframes moved, the grid is rebuilt instead of redrawn (a redraw renders a keyframe twice, a rebuild once; 1 = never)
 max_invalid_beam_fraction: 0.5  # [1] scans with more NaN / negative beams than this fraction are dropped
 
 # Node timing and input checks (sim time)

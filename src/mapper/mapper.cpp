@@ -4,6 +4,7 @@
 #include <chrono>
 #include <climits>
 #include <cmath>
+#include <ctime>
 
 #include <Eigen/Dense>
 
@@ -18,6 +19,13 @@ void Append(std::vector<std::string>* all, const std::vector<std::string>& more)
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// CPU time of the calling thread (s): unlike wall time, not inflated by other processes.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // The matrix that takes an error in `frame`'s axes to map axes (x, y rotated, theta unchanged).
@@ -92,6 +100,7 @@ std::vector<std::string> MapperOptions::Validate() const {
   positive(region_max_boundary_chi2, "region_max_boundary_chi2");
   if (region_min_keyframes < 0) p.push_back("region_min_keyframes must be >= 0");
   positive(regrid_tolerance_m, "regrid_tolerance_m");
+  fraction(regrid_rebuild_fraction, "regrid_rebuild_fraction");
   fraction(max_invalid_beam_fraction, "max_invalid_beam_fraction");
   if (loop_search_window_m < local_search_window_m)
     p.push_back("loop_search_window_m must be >= local_search_window_m");
@@ -662,13 +671,15 @@ void Mapper::AddLoopEdge(const PendingClosure& closure) {
 
 void Mapper::Optimize() {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ThreadCpuSeconds();
   last_optimization_ = graph_.Optimize();
   ++full_optimizations_;
-  FinishOptimization(t0);
+  FinishOptimization(t0, cpu0);
 }
 
 void Mapper::OptimizeAfterClosures() {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ThreadCpuSeconds();
   std::vector<int> region;
   const bool use_region = options_.region_radius_m > 0.0 &&
                           static_cast<int>(nodes_.size()) >= options_.region_min_keyframes;
@@ -704,11 +715,12 @@ void Mapper::OptimizeAfterClosures() {
     }
     ++full_optimizations_;
   }
-  FinishOptimization(t0);
+  FinishOptimization(t0, cpu0);
 }
 
-void Mapper::FinishOptimization(std::chrono::steady_clock::time_point started) {
+void Mapper::FinishOptimization(std::chrono::steady_clock::time_point started, double started_cpu_s) {
   last_optimization_s_ = Seconds(started);
+  last_optimization_cpu_s_ = ThreadCpuSeconds() - started_cpu_s;
   ++optimizations_;
   added_since_optimization_.clear();
   closure_ends_.clear();
@@ -723,16 +735,26 @@ void Mapper::FinishOptimization(std::chrono::steady_clock::time_point started) {
 void Mapper::FlushGrid() {
   if (!grid_stale_) return;
   grid_stale_ = false;
-  for (Node& n : nodes_) {
+  // Every drawn cell moves by at most the translation plus the turn times the beam length.
+  auto moved = [&](const Node& n) {
     const Pose2D& now = EstimateOf(n.graph_id);
-    if (n.rendered) {
-      // Every drawn cell moves by at most the translation plus the turn times the beam length.
-      const double moved = (now.translation() - n.rendered_pose.translation()).norm() +
-                           std::abs(NormalizeAngle(now.theta - n.rendered_pose.theta)) * n.max_drawn_range_m;
-      if (moved < options_.regrid_tolerance_m) continue;
-      ++redrawn_keyframes_;
-    }
-    Draw(&n, now);
+    return !n.rendered ||
+           (now.translation() - n.rendered_pose.translation()).norm() +
+                   std::abs(NormalizeAngle(now.theta - n.rendered_pose.theta)) * n.max_drawn_range_m >=
+               options_.regrid_tolerance_m;
+  };
+  size_t movers = 0;
+  for (const Node& n : nodes_) movers += moved(n) ? 1 : 0;
+  if (options_.regrid_rebuild_fraction < 1.0 &&
+      static_cast<double>(movers) > options_.regrid_rebuild_fraction * static_cast<double>(nodes_.size())) {
+    ++flush_rebuilds_;
+    RenderAll();
+    return;
+  }
+  for (Node& n : nodes_) {
+    if (!moved(n)) continue;
+    if (n.rendered) ++redrawn_keyframes_;
+    Draw(&n, EstimateOf(n.graph_id));
   }
 }
 
@@ -748,6 +770,10 @@ void Mapper::Draw(Node* n, const Pose2D& pose) {
 void Mapper::RebuildGrid() {
   grid_stale_ = false;
   ++map_revision_;
+  RenderAll();
+}
+
+void Mapper::RenderAll() {
   grid_.Clear();
   for (Node& n : nodes_) {
     n.rendered = false;

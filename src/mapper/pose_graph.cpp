@@ -17,6 +17,8 @@ std::vector<std::string> PoseGraphOptions::Validate() const {
   if (max_iterations < 1) p.push_back("graph max_iterations must be >= 1");
   if (!(loop_closure_loss_scale > 0.0)) p.push_back("graph loop_closure_loss_scale must be > 0");
   if (!(function_tolerance > 0.0)) p.push_back("graph function_tolerance must be > 0");
+  if (large_graph_free_nodes < 0) p.push_back("graph large_graph_free_nodes must be >= 0");
+  if (!(large_graph_step_tolerance >= 0.0)) p.push_back("graph large_graph_step_tolerance must be >= 0");
   return p;
 }
 
@@ -75,6 +77,22 @@ class RelativePoseCost : public ceres::SizedCostFunction<3, 3, 3> {
  private:
   const Pose2D z_;
   const Eigen::Matrix3d sqrt_info_;
+};
+
+// Stops a solve, keeping its parameters, after a successful step that lowered the cost by less
+// than `tolerance` (relative): the state after that step is kept, unlike the function tolerance's
+// stop, which discards the step it measured.
+class StopAfterSmallStep : public ceres::IterationCallback {
+ public:
+  explicit StopAfterSmallStep(double tolerance) : tolerance_(tolerance) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration > 0 && it.step_is_successful && it.cost_change < tolerance_ * (it.cost + it.cost_change))
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const double tolerance_;
 };
 
 struct PriorError {
@@ -198,6 +216,9 @@ OptimizationSummary PoseGraph::Solve(const std::vector<bool>* in_region) {
   if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
     solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   solver.max_num_iterations = options_.max_iterations;
+  StopAfterSmallStep stop(options_.large_graph_step_tolerance);
+  if (options_.large_graph_step_tolerance > 0.0 && out.free_nodes >= options_.large_graph_free_nodes)
+    solver.callbacks.push_back(&stop);
   solver.function_tolerance = options_.function_tolerance;
   solver.num_threads = 1;
   solver.minimizer_progress_to_stdout = false;
@@ -213,6 +234,7 @@ OptimizationSummary PoseGraph::Solve(const std::vector<bool>* in_region) {
     out.boundary_chi2_max = std::max(out.boundary_chi2_max, EdgeChi2(edges_[edge]) - before);
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size());
+  out.linear_solves = summary.num_linear_solves;
   out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
   out.message = summary.BriefReport();

@@ -13,7 +13,8 @@
 //    this is where the batched redraw of moved keyframes happens) and the redraw count;
 //  - a 3,000-keyframe graph (5 robots in hospital, one keyframe per metre or 0.52 rad, fed to one
 //    mapper): the time of its optimisations after loop closures once above 80 % of the size, of a
-//    final (warm) optimisation, of a full grid rebuild, Map() times, and memory per 1,000.
+//    final (warm) optimisation (wall and this thread's CPU time), of a full grid rebuild, Map() times,
+//    and memory per 1,000; the load average when it ended.
 // Times are wall-clock on this machine (see "machine"), single-threaded.
 #include <algorithm>
 #include <chrono>
@@ -421,6 +422,14 @@ std::string RunWorld(const std::string& world_name, double length_m, uint64_t se
   return out + buf;
 }
 
+// The machine's 1-minute load average (other processes share the cores: wall times grow with it).
+double LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double load = -1.0;
+  in >> load;
+  return load;
+}
+
 // One mapper fed 5 robots' keyframes (one per metre / 0.52 rad) until the graph has `target`.
 std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions& options) {
   const auto loaded = sim::LoadWorld(std::string(COOP_SOURCE_DIR) + "/worlds/hospital.yaml");
@@ -447,6 +456,7 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
   std::vector<bool> started(n, false);
   Stats optimization_ms, optimization_iterations, optimization_build_ms, optimization_solve_ms;
   Stats full_optimization_ms, region_optimization_ms, region_free_nodes;
+  Stats full_optimization_cpu_ms, full_optimization_linear_solves;
   std::vector<float> ranges;
   const auto t_all = Clock::now();
   Stats map_ms;  // Map() every 2 s of sim time, as the node publishes it
@@ -494,6 +504,8 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
         optimization_solve_ms.add(o.solve_s * 1e3);
         if (mapper.Stats().full_optimizations != full_before) {
           full_optimization_ms.add(mapper.lastOptimizationSeconds() * 1e3);
+          full_optimization_cpu_ms.add(mapper.lastOptimizationCpuSeconds() * 1e3);
+          full_optimization_linear_solves.add(o.linear_solves);
         } else {
           region_optimization_ms.add(mapper.lastOptimizationSeconds() * 1e3);
           region_free_nodes.add(o.free_nodes);
@@ -506,6 +518,7 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
   const auto t_opt = Clock::now();
   mapper.Optimize();
   const double warm_ms = Ms(t_opt);
+  const double warm_cpu_ms = mapper.lastOptimizationCpuSeconds() * 1e3;
   double se = 0.0;
   for (const auto& [robot, s, real] : keyframe_truth)
     if (const auto est = mapper.KeyframePose(robot, s)) se += (est->translation() - real.translation()).squaredNorm();
@@ -517,7 +530,7 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
   const auto st = mapper.Stats();
   const size_t bytes = mapper.memoryBytes();
   const size_t grid_bytes = mapper.grid().memoryBytes();
-  char buf[2048];
+  char buf[4096];
   std::snprintf(buf, sizeof buf,
                 "{\"keyframes\": %u, \"ate_rmse_m\": %.4f, \"loop_closures\": %u, \"optimizations\": %u, "
                 "\"optimization_ms_mean_above_80pct\": %.2f, \"optimization_ms_max_above_80pct\": %.2f, "
@@ -526,18 +539,22 @@ std::string RunLargeGraph(int target, uint64_t seed, const mapper::MapperOptions
                 "\"region_optimizations_above_80pct\": %zu, \"region_optimization_ms_mean\": %.2f, "
                 "\"region_optimization_ms_max\": %.2f, \"region_free_keyframes_mean\": %.0f, "
                 "\"full_optimizations_above_80pct\": %zu, \"full_optimization_ms_mean\": %.2f, "
-                "\"full_optimization_ms_max\": %.2f, "
-                "\"optimization_ms_final\": %.2f, \"grid_rebuild_ms\": %.1f, "
+                "\"full_optimization_ms_max\": %.2f, \"full_optimization_cpu_ms_mean\": %.2f, "
+                "\"full_optimization_cpu_ms_max\": %.2f, \"full_optimization_linear_solves_mean\": %.1f, "
+                "\"optimization_ms_final\": %.2f, \"optimization_cpu_ms_final\": %.2f, \"grid_rebuild_ms\": %.1f, "
                 "\"memory_bytes_per_1000_keyframes_without_grid\": %.0f, \"grid_bytes\": %zu, \"build_s\": %.1f, "
-                "\"map_ms_mean\": %.2f, \"map_ms_max\": %.2f, \"redrawn_keyframes\": %lu}",
+                "\"map_ms_mean\": %.2f, \"map_ms_max\": %.2f, \"redrawn_keyframes\": %lu, \"flush_rebuilds\": %lu, "
+                "\"load_average_1min\": %.2f}",
                 st.total_keyframes, ate, st.loop_closures, st.optimizations, optimization_ms.mean(),
                 optimization_ms.max(), optimization_iterations.mean(), optimization_iterations.max(),
                 optimization_build_ms.mean(), optimization_solve_ms.mean(), region_optimization_ms.v.size(),
                 region_optimization_ms.mean(), region_optimization_ms.max(), region_free_nodes.mean(),
-                full_optimization_ms.v.size(), full_optimization_ms.mean(), full_optimization_ms.max(), warm_ms,
-                rebuild_ms,
+                full_optimization_ms.v.size(), full_optimization_ms.mean(), full_optimization_ms.max(),
+                full_optimization_cpu_ms.mean(), full_optimization_cpu_ms.max(), full_optimization_linear_solves.mean(),
+                warm_ms, warm_cpu_ms, rebuild_ms,
                 (bytes - grid_bytes) * 1000.0 / std::max<uint32_t>(1, st.total_keyframes), grid_bytes, build_s,
-                map_ms.mean(), map_ms.max(), static_cast<unsigned long>(mapper.redrawnKeyframes()));
+                map_ms.mean(), map_ms.max(), static_cast<unsigned long>(mapper.redrawnKeyframes()),
+                static_cast<unsigned long>(mapper.flushRebuilds()), LoadAverage());
   return buf;
 }
 

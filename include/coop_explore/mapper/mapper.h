@@ -118,6 +118,10 @@ struct MapperOptions {
   // Keyframes an optimisation moved by less than this (translation + turn x longest drawn beam)
   // keep their cells; the others are redrawn, batched, at the next Map() / FlushGrid().
   double regrid_tolerance_m = 0.05;  // one cell
+  // When more than this fraction of the drawn keyframes moved, FlushGrid renders the whole grid
+  // again instead (a redraw renders a keyframe twice, to remove and to add it; a rebuild once per
+  // keyframe): after a large closure this halves the time of the next Map(). 1 = never.
+  double regrid_rebuild_fraction = 0.5;
   // A scan with more invalid (NaN, negative) beams than this fraction is dropped.
   double max_invalid_beam_fraction = 0.5;
 
@@ -228,6 +232,9 @@ class Mapper {
   size_t memoryBytes() const;
   // Time spent in the last Optimize (s) and the last keyframe's front end (s), for benchmarks.
   double lastOptimizationSeconds() const { return last_optimization_s_; }
+  // The same as this thread's CPU time (s): what the optimisation cost, without the time other
+  // processes held the core.
+  double lastOptimizationCpuSeconds() const { return last_optimization_cpu_s_; }
   double lastFrontEndSeconds() const { return last_front_end_s_; }
   const OptimizationSummary& lastOptimization() const { return last_optimization_; }
 
@@ -236,7 +243,8 @@ class Mapper {
   void Optimize();
   // Brings the grid up to date with the optimised poses: every keyframe whose drawn scan would
   // move by at least regrid_tolerance_m (translation plus rotation times its longest drawn beam)
-  // is removed at its old pose and drawn at its new one; the others keep their cells. Optimize()
+  // is removed at its old pose and drawn at its new one; the others keep their cells. When more
+  // than regrid_rebuild_fraction of the keyframes moved, the grid is rebuilt instead. Optimize()
   // only marks the grid stale, so the redraws of several optimisations are batched into the next
   // Map() / FlushGrid() (the node asks for the map at most every map_publish_period_s). Counts are
   // exact: the result equals a rebuild of every keyframe at the pose it is drawn at. Cheap when
@@ -246,6 +254,8 @@ class Mapper {
   bool gridStale() const { return grid_stale_; }
   // Keyframes redrawn by FlushGrid so far (each redraw = one removal and one addition).
   uint64_t redrawnKeyframes() const { return redrawn_keyframes_; }
+  // Full rebuilds FlushGrid chose instead of redraws (see regrid_rebuild_fraction).
+  uint64_t flushRebuilds() const { return flush_rebuilds_; }
   // Renders the whole grid again from every keyframe at its current pose.
   void RebuildGrid();
 
@@ -287,6 +297,8 @@ class Mapper {
   std::vector<bool> TeammateBeams(const Node& node, const Pose2D& pose) const;
   // Draws the node into the grid at `pose` (after removing it where it was drawn, if it was).
   void Draw(Node* node, const Pose2D& pose);
+  // Clears the grid and draws every keyframe at its current estimate.
+  void RenderAll();
   int Insert(Keyframe keyframe);
   std::vector<int> ChainNeighbours(int robot_id, uint32_t seq, int count) const;
   // The matching points of `nodes` in map, those that a match of `scan` around `prior` within
@@ -298,7 +310,7 @@ class Mapper {
   void AddLoopEdge(const PendingClosure& closure);
   // The optimisation after closures: the affected region first, the whole graph if needed.
   void OptimizeAfterClosures();
-  void FinishOptimization(std::chrono::steady_clock::time_point started);
+  void FinishOptimization(std::chrono::steady_clock::time_point started, double started_cpu_s);
   Eigen::Matrix3d OdometryInformation(const Pose2D& delta) const;
   Eigen::Matrix3d MatchInformation(const MatchResult& match) const;
   const Pose2D& EstimateOf(int node) const { return graph_.pose(nodes_[node].graph_id); }
@@ -324,6 +336,7 @@ class Mapper {
   bool optimize_now_ = false;
   bool grid_stale_ = false;
   uint64_t redrawn_keyframes_ = 0;
+  uint64_t flush_rebuilds_ = 0;
   uint32_t implausible_matches_ = 0;
   uint64_t teammate_points_ = 0;
   uint64_t map_revision_ = 0;
@@ -335,6 +348,7 @@ class Mapper {
   std::vector<int> closure_ends_;              // nodes, of the closures since the last optimisation
   uint64_t graph_revision_ = 0;
   double last_optimization_s_ = 0.0;
+  double last_optimization_cpu_s_ = 0.0;
   OptimizationSummary last_optimization_;
   double last_front_end_s_ = 0.0;
 };

@@ -13,6 +13,15 @@ namespace mapper {
 
 struct PoseGraphOptions {
   int max_iterations = 30;
+  // Solves with at least large_graph_free_nodes free poses stop after the first step that lowered
+  // the cost by less than large_graph_step_tolerance (relative), keeping that step. Each step is
+  // one sparse Cholesky factorisation of the whole graph (about 13 ms at 3,000 keyframes), and
+  // the function tolerance costs one more: Ceres computes the next step, finds its change below
+  // the tolerance and discards it. Such a solve starts from the last optimum plus the new
+  // keyframes, so one or two steps do; after a large correction the steps stay large and it goes
+  // on (up to max_iterations). 0 = off.
+  int large_graph_free_nodes = 1500;
+  double large_graph_step_tolerance = 1e-3;
   // Scale (in standard deviations) of the Cauchy loss on loop-closure edges: a wrong closure
   // stops pulling once its error exceeds a few of these.
   double loop_closure_loss_scale = 1.0;
@@ -34,7 +43,8 @@ struct PoseGraphEdge {
 
 struct OptimizationSummary {
   bool converged = false;
-  int iterations = 0;
+  int iterations = 0;     // Ceres' count, with the initial evaluation
+  int linear_solves = 0;  // sparse Cholesky factorisations
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double build_s = 0.0;   // residual blocks added to the Ceres problem

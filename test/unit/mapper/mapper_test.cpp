@@ -134,6 +134,7 @@ int DifferingCells(const OccupancyGrid& a, const OccupancyGrid& b, int* known) {
 // moved keyframes gives exactly the grid of a full rebuild when every motion is redrawn.
 TEST_F(MapperTest, BatchedRedrawAfterOptimisationsEqualsAFullRebuild) {
   options_.regrid_tolerance_m = 1e-9;
+  options_.regrid_rebuild_fraction = 1.0;  // the redraw itself, never the rebuild
   Mapper mapper(options_, 0, starts_);
   const std::vector<Pose2D> truth = testing::Route(Route0(), 0.25, 0.25);
   std::mt19937_64 rng(11);
@@ -176,6 +177,34 @@ TEST_F(MapperTest, RedrawWithinTheToleranceStaysCloseToAFullRebuild) {
   const int differ = DifferingCells(flushed, mapper.Map(), &known);
   EXPECT_GT(known, 10000);
   EXPECT_LT(differ, 0.005 * known);
+}
+
+// A loop closure that moves most keyframes: the next Map() renders the grid once from scratch
+// instead of removing and redrawing each moved keyframe (half the renders), with the same result as
+// a full rebuild; when the rebuild is switched off, the same flush redraws the keyframes.
+TEST_F(MapperTest, FlushRebuildsTheGridWhenMostKeyframesMoved) {
+  for (const double fraction : {0.5, 1.0}) {
+    options_.regrid_rebuild_fraction = fraction;
+    Mapper mapper(options_, 0, starts_);
+    Run(&mapper, 0, Route0(), 11);  // the map is asked for only at the end
+    ASSERT_GT(mapper.Stats().optimizations, 0u);
+    ASSERT_TRUE(mapper.gridStale());
+    const OccupancyGrid flushed = mapper.Map();
+    if (fraction < 1.0) {
+      EXPECT_EQ(mapper.flushRebuilds(), 1u);
+      EXPECT_EQ(mapper.redrawnKeyframes(), 0u);
+    } else {
+      EXPECT_EQ(mapper.flushRebuilds(), 0u);
+      EXPECT_GT(mapper.redrawnKeyframes(), mapper.Stats().total_keyframes / 2);
+    }
+    mapper.RebuildGrid();
+    int known = 0;
+    const int differ = DifferingCells(flushed, mapper.Map(), &known);
+    EXPECT_GT(known, 10000);
+    if (fraction < 1.0) {
+      EXPECT_EQ(differ, 0);
+    }
+  }
 }
 
 TEST_F(MapperTest, MergesTwoRobotsStreamsWithDuplicatesReorderingAndGaps) {

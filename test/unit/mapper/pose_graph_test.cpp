@@ -1,5 +1,6 @@
 #include "coop_explore/mapper/pose_graph.h"
 
+#include <memory>
 #include <random>
 
 #include <gmock/gmock.h>
@@ -187,6 +188,61 @@ TEST_F(PoseGraphTest, ARegionSolveReportsACorrectionThatWantsToSpread) {
   const OptimizationSummary full = graph_.Optimize();
   EXPECT_EQ(full.boundary_chi2_max, 0.0);
   EXPECT_THAT(graph_.pose(lap_end), testing::IsNearPose(truth_[static_cast<size_t>(lap_end)], 0.1));
+}
+
+// Solves of graphs with at least large_graph_free_nodes free poses stop after the first step that
+// lowered the cost by less than large_graph_step_tolerance, keeping it: from far away they go on
+// while the steps pay and end where the function tolerance ends, warm after a closure too, each
+// with at least one factorisation less (the function tolerance computes a last step and discards
+// it; on the 3,000-keyframe graph a closure's solve then takes one or two steps instead of 2-4).
+TEST_F(PoseGraphTest, LargeGraphSolvesStopAfterTheFirstSmallStep) {
+  AddLoopClosures(0.01);
+  ASSERT_GT(graph_.size(), 100);
+  auto copy = [&](const PoseGraphOptions& o) {
+    auto g = std::make_unique<PoseGraph>(o);
+    for (int n = 0; n < graph_.size(); ++n) g->AddNode(graph_.pose(n), graph_.fixed(n));
+    for (const PoseGraphEdge& e : graph_.edges()) g->AddEdge(e);
+    return g;
+  };
+  PoseGraphOptions tolerance_only = options_;
+  tolerance_only.large_graph_step_tolerance = 0.0;
+  PoseGraphOptions large = options_;
+  large.large_graph_free_nodes = 100;
+  ASSERT_EQ(large.large_graph_step_tolerance, 1e-3);  // shipped
+  auto reference = copy(tolerance_only);
+  auto graph = copy(large);
+  const OptimizationSummary cold_reference = reference->Optimize();
+  const OptimizationSummary cold = graph->Optimize();
+  EXPECT_GT(cold.linear_solves, 2) << cold.message;  // the drift needs several steps
+  EXPECT_LT(cold.linear_solves, cold_reference.linear_solves) << cold_reference.message;
+  for (int n = 0; n < graph->size(); ++n)
+    EXPECT_THAT(graph->pose(n), testing::IsNearPose(reference->pose(n), 0.01)) << n;
+
+  // Warm: a new node 0.5 m past the start, 6 cm off, closed to node 1.
+  for (PoseGraph* g : {reference.get(), graph.get()}) {
+    const int last = g->size() - 1;
+    const Pose2D step = Between(truth_.back(), truth_[1]);
+    const int added = g->AddNode(g->pose(last) * step * Pose2D{0.05, 0.03, 0.02}, false);
+    PoseGraphEdge odom;
+    odom.from = last;
+    odom.to = added;
+    odom.measurement = step;
+    odom.information = Information(0.05, 0.03);
+    g->AddEdge(odom);
+    PoseGraphEdge closure;
+    closure.from = 1;
+    closure.to = added;
+    closure.measurement = Between(truth_[1], truth_[1]);
+    closure.information = Information(0.02, 0.01);
+    closure.type = EdgeType::kLoopClosure;
+    g->AddEdge(closure);
+  }
+  const OptimizationSummary warm_reference = reference->Optimize();
+  const OptimizationSummary warm = graph->Optimize();
+  // The last step the function tolerance computes is the one it discards.
+  EXPECT_EQ(warm.linear_solves + 1, warm_reference.linear_solves) << warm.message;
+  for (int n = 0; n < graph->size(); ++n)
+    EXPECT_THAT(graph->pose(n), testing::IsNearPose(reference->pose(n), 0.01)) << n;
 }
 
 }  // namespace
