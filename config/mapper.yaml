@@ -33,7 +33,7 @@ graph_max_iterations: 30  # [1] Levenberg-Marquardt iterations per optimisation
 graph_loop_closure_loss_scale: 1.0  # [sigma] scale of the Cauchy loss on loop-closure edges
 graph_function_tolerance: 0.0001  # [1] relative cost change at which an optimisation stops (1e-4: 2-3 iterations after a small closure on a 3,000-keyframe graph)
 graph_large_graph_free_nodes: 1500  # [keyframes] solves freeing at least this many poses stop after the first step that lowered the cost by less than graph_large_graph_step_tolerance
-graph_large_graph_step_tolerance: 0.001  # [1] relative cost decrease of such a step; the step is kept (the function tolerance computes one more step, about 13 ms at 3,000 keyframes, and discards it); 0 = off
+graph_large_graph_step_tolerance: 0.005  # [1] relative cost decrease of such a step; the step is kept (the function tolerance computes one more step, about 13 ms at 3,000 keyframes, and discards it); 0 = off
 
 # Front end
 local_map_keyframes: 8  # [keyframes] a new keyframe is matched against this many neighbouring keyframes (by seq) of its robot

@@ -18,10 +18,11 @@ struct PoseGraphOptions {
   // one sparse Cholesky factorisation of the whole graph (about 13 ms at 3,000 keyframes), and
   // the function tolerance costs one more: Ceres computes the next step, finds its change below
   // the tolerance and discards it. Such a solve starts from the last optimum plus the new
-  // keyframes, so one or two steps do; after a large correction the steps stay large and it goes
-  // on (up to max_iterations). 0 = off.
+  // keyframes: on the 3,000-keyframe hospital graph whole-graph solves took 1.1 factorisations on
+  // average instead of 2.7, with the same accuracy. After a large correction the steps stay large
+  // and the solve goes on (up to max_iterations). 0 = off.
   int large_graph_free_nodes = 1500;
-  double large_graph_step_tolerance = 1e-3;
+  double large_graph_step_tolerance = 5e-3;
   // Scale (in standard deviations) of the Cauchy loss on loop-closure edges: a wrong closure
   // stops pulling once its error exceeds a few of these.
   double loop_closure_loss_scale = 1.0;

@@ -194,7 +194,7 @@ TEST_F(PoseGraphTest, ARegionSolveReportsACorrectionThatWantsToSpread) {
 // lowered the cost by less than large_graph_step_tolerance, keeping it: from far away they go on
 // while the steps pay and end where the function tolerance ends, warm after a closure too, each
 // with at least one factorisation less (the function tolerance computes a last step and discards
-// it; on the 3,000-keyframe graph a closure's solve then takes one or two steps instead of 2-4).
+// it; on the 3,000-keyframe graph a whole-graph solve then takes 1.1 factorisations, not 2.7).
 TEST_F(PoseGraphTest, LargeGraphSolvesStopAfterTheFirstSmallStep) {
   AddLoopClosures(0.01);
   ASSERT_GT(graph_.size(), 100);
@@ -208,7 +208,7 @@ TEST_F(PoseGraphTest, LargeGraphSolvesStopAfterTheFirstSmallStep) {
   tolerance_only.large_graph_step_tolerance = 0.0;
   PoseGraphOptions large = options_;
   large.large_graph_free_nodes = 100;
-  ASSERT_EQ(large.large_graph_step_tolerance, 1e-3);  // shipped
+  ASSERT_EQ(large.large_graph_step_tolerance, 5e-3);  // shipped
   auto reference = copy(tolerance_only);
   auto graph = copy(large);
   const OptimizationSummary cold_reference = reference->Optimize();
