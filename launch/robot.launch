@@ -24,10 +24,15 @@
   <arg name="with_mapper" default="true"/>
   <arg name="with_navigator" default="true"/>
   <arg name="with_gateway" default="true"/>
+  <!-- The navigator's action servers publish their status this often [Hz] (actionlib's default 5),
+       and at every goal transition. 0 (sim_team.launch): only at transitions, and no ros::Timer,
+       which under sim time polls every 1 ms of wall time. -->
+  <arg name="actionlib_status_frequency" default="5.0"/>
 
   <arg name="starts_cmd" value="$(find coop_explore)/scripts/world_starts.py --world '$(arg world)' --robots $(arg robots) --starts '$(arg starts)'"/>
 
   <group ns="robot_$(arg robot_id)">
+    <param name="actionlib_status_frequency" value="$(arg actionlib_status_frequency)"/>
     <node if="$(arg with_operator)" pkg="coop_explore" type="operator" name="operator"
           required="$(arg required)" output="$(arg output)">
       <rosparam file="$(find coop_explore)/config/operator.yaml" command="load"/>

@@ -38,6 +38,9 @@
   <arg name="with_mapper" default="true"/>
   <arg name="with_navigator" default="true"/>
   <arg name="with_gateway" default="true"/>
+  <!-- Status of the navigators' action servers only at goal transitions: a periodic one is a
+       ros::Timer, which polls every 1 ms of wall time under sim time (launch/robot.launch). -->
+  <arg name="actionlib_status_frequency" default="0"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -72,6 +75,7 @@
     <arg name="with_mapper" value="$(arg with_mapper)"/>
     <arg name="with_navigator" value="$(arg with_navigator)"/>
     <arg name="with_gateway" value="$(arg with_gateway)"/>
+    <arg name="actionlib_status_frequency" value="$(arg actionlib_status_frequency)"/>
   </include>
 
   <node if="$(arg evaluate)" pkg="coop_explore" type="evaluator.py" name="evaluator"

@@ -2,6 +2,7 @@
 // through the radio model (simulation; off by default = perfect links).
 #include <map>
 #include <memory>
+#include <optional>
 #include <queue>
 #include <set>
 
@@ -11,6 +12,7 @@
 #include "coop_explore/LocalizedScan.h"
 #include "coop_explore/RobotState.h"
 #include "coop_explore/TeamSync.h"
+#include "coop_explore/common/ros/clock_timer.h"
 #include "coop_explore/gateway/gateway_options.h"
 #include "coop_explore/gateway/radio_model.h"
 #include "coop_explore/gateway/team_channel.h"
@@ -56,14 +58,15 @@ class GatewayNode {
             topics::GroundTruth(j), 5,
             [this, j](const nav_msgs::Odometry::ConstPtr& msg) { OnGroundTruth(j, *msg); }));
       }
-      delivery_timer_ = nh.createTimer(ros::Duration(0.01), [this](const ros::TimerEvent&) {
+      delivery_timer_.emplace(nh, ros::Duration(0.01), [this](const ros::TimerEvent&) {
         DeliverDue();
       });
     }
-    sync_timer_ = nh.createTimer(ros::Duration(options_.sync_period_s),
-                                 [this](const ros::TimerEvent&) { OnSyncTimer(); });
-    statistics_timer_ = nh.createTimer(ros::Duration(options_.statistics_period_s),
-                                       [this](const ros::TimerEvent&) { PublishStatistics(); });
+    // ClockTimers: ros::Timer polls every 1 ms of wall time under sim time.
+    sync_timer_.emplace(nh, ros::Duration(options_.sync_period_s),
+                        [this](const ros::TimerEvent&) { OnSyncTimer(); });
+    statistics_timer_.emplace(nh, ros::Duration(options_.statistics_period_s),
+                              [this](const ros::TimerEvent&) { PublishStatistics(); });
   }
 
  private:
@@ -290,7 +293,7 @@ class GatewayNode {
   ros::Publisher keyframes_in_, team_states_, link_statistics_, team_keyframes_, team_states_out_,
       team_sync_;
   std::vector<ros::Subscriber> subs_;
-  ros::Timer delivery_timer_, sync_timer_, statistics_timer_;
+  std::optional<ClockTimer> delivery_timer_, sync_timer_, statistics_timer_;
 };
 
 }  // namespace

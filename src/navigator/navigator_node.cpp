@@ -22,6 +22,7 @@
 
 #include "conversions.h"
 #include "coop_explore/ExploreAction.h"
+#include "coop_explore/common/ros/clock_timer.h"
 #include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/common/pose2d.h"
 #include "coop_explore/navigator/costmap_builder.h"
@@ -132,8 +133,11 @@ class NavigatorNode {
     explore_server_.registerPreemptCallback([this] { OnExplorePreempt(); });
     move_base_server_.start();
     explore_server_.start();
-    control_timer_ = nh_.createTimer(ros::Duration(1.0 / options_.control_rate_hz), &NavigatorNode::OnControl, this);
-    state_timer_ = nh_.createTimer(ros::Duration(1.0 / options_.state_rate_hz), &NavigatorNode::OnStateTimer, this);
+    // ClockTimers: ros::Timer polls every 1 ms of wall time under sim time.
+    control_timer_.emplace(nh_, ros::Duration(1.0 / options_.control_rate_hz),
+                           [this](const ros::TimerEvent& e) { OnControl(e); });
+    state_timer_.emplace(nh_, ros::Duration(1.0 / options_.state_rate_hz),
+                         [this](const ros::TimerEvent& e) { OnStateTimer(e); });
     if (options_.explore_on_start) {
       std::string reason;
       if (!StartExploring(options_.strategy, 0.0, &reason))
@@ -653,7 +657,7 @@ class NavigatorNode {
   ros::Publisher cmd_pub_, plan_pub_, state_pub_, frontier_pub_, marker_pub_;
   ros::Subscriber map_sub_, team_sub_, simple_goal_sub_;
   ros::ServiceServer stop_srv_, pause_srv_;
-  ros::Timer control_timer_, state_timer_;
+  std::optional<ClockTimer> control_timer_, state_timer_;
 
   std::map<int, TeamMemberState> team_;
   Mode mode_ = Mode::kIdle;

@@ -14,6 +14,7 @@ coop_add_unit_test(test_sim
           test/unit/sim/kinematics_test.cpp test/unit/sim/collision_test.cpp
           test/unit/sim/odometry_test.cpp test/unit/sim/simulator_test.cpp
           test/unit/sim/progress_sync_test.cpp test/unit/sim/config_test.cpp
+          test/unit/sim/periodic_schedule_test.cpp
   LIBS coop_sim opencv_imgcodecs opencv_core)
 
 coop_add_rostest(test/integration/simulator.test DEPENDENCIES simulator)
