@@ -39,7 +39,7 @@ moving_history_s: 0.6                 # velocity: least-squares slope of the cen
 moving_min_history_s: 0.25            # ... once the track is this old
 moving_max_speed_mps: 1.0             # velocity estimates are clamped to this
 # Teammates known from their shared states (team_states): where the laser cannot see them.
-teammate_margin_m: 0.15               # a teammate's outline is grown by this (its pose is another robot's SLAM estimate)
+teammate_margin_m: 0.05               # a teammate's outline (out of the laser's view) is grown by this
 teammate_timeout_s: 1.0               # states older than this are ignored (navigators publish at 4 Hz)
 teammate_velocity_window_s: 1.0       # a teammate's velocity: its pose change over this window ...
 teammate_min_velocity_span_s: 0.4     # ... once the states in it span this long
@@ -61,7 +61,7 @@ weight_keep_right_oncoming: 1.0       # ... this weight while a moving obstacle 
 stuck_time_s: 3.0                     # asked to move, no progress this long: stuck
 progress_distance_m: 0.05             # progress means moving this far ...
 progress_angle_rad: 0.15              # ... or turning this much
-escape_time_s: 2.5                    # duration of the escape manoeuvre (backing off)
+escape_time_s: 2.5                    # duration of the escape manoeuvre (backing off over seen ground)
 
 # Node.
 cmd_timeout_s: 0.5                    # no `cmd` for this long: stop

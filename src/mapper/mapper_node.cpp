@@ -1,6 +1,7 @@
 // The mapper node of one robot (namespace robot_<id>): a thin ROS adapter around mapper::Mapper.
 #include <deque>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <coop_explore/LocalizedScan.h>
@@ -15,6 +16,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "conversions.h"
+#include "coop_explore/common/ros/clock_timer.h"
 #include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/mapper/mapper.h"
 #include "coop_explore/mapper/mapper_options_io.h"
@@ -50,9 +52,12 @@ class MapperNode {
     scan_sub_ = nh_.subscribe(kScanTopic, 20, &MapperNode::OnScan, this, hints);
     keyframes_sub_ = nh_.subscribe(kKeyframesInTopic, 500, &MapperNode::OnKeyframe, this, hints);
     get_map_srv_ = nh_.advertiseService(kGetMapService, &MapperNode::OnGetMap, this);
-    tf_timer_ = nh_.createTimer(ros::Duration(node_options_.tf_publish_period_s), &MapperNode::OnTfTimer, this);
-    map_timer_ = nh_.createTimer(map_check_period_, &MapperNode::OnMapTimer, this);
-    status_timer_ = nh_.createTimer(ros::Duration(node_options_.status_period_s), &MapperNode::OnStatusTimer, this);
+    // ClockTimers: ros::Timer polls every 1 ms of wall time under sim time.
+    tf_timer_.emplace(nh_, ros::Duration(node_options_.tf_publish_period_s),
+                      [this](const ros::TimerEvent& e) { OnTfTimer(e); });
+    map_timer_.emplace(nh_, map_check_period_, [this](const ros::TimerEvent& e) { OnMapTimer(e); });
+    status_timer_.emplace(nh_, ros::Duration(node_options_.status_period_s),
+                          [this](const ros::TimerEvent& e) { OnStatusTimer(e); });
     PublishStatus();
     ROS_INFO("mapper of robot %d: team of %zu, keyframes every %.2f m / %.2f rad, map at %.3f m",
              robot_id_, starts_.size(), options_.keyframes.min_travel_distance_m,
@@ -244,7 +249,7 @@ class MapperNode {
   ros::Publisher map_pub_, keyframes_pub_, graph_pub_, status_pub_;
   ros::Subscriber scan_sub_, keyframes_sub_;
   ros::ServiceServer get_map_srv_;
-  ros::Timer tf_timer_, map_timer_, status_timer_;
+  std::optional<ClockTimer> tf_timer_, map_timer_, status_timer_;
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending_scans_;
   ros::Time last_now_, last_tf_stamp_, last_map_publish_, last_graph_publish_;
   uint64_t last_map_revision_ = ~0ull;

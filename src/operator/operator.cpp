@@ -106,17 +106,16 @@ ScanInsertResult Operator::AddScan(const LaserScan2D& scan, const Pose2D& sensor
   return result;
 }
 
-bool Operator::HiddenFromLaser(const Eigen::Vector2d& point) const {
+bool Operator::OutOfLaserView(const Eigen::Vector2d& point) const {
   if (!have_scan_ || latest_scan_.ranges.empty() || latest_scan_.angle_increment_rad == 0.0) return true;
   const Eigen::Vector2d q = latest_sensor_pose_.inverse() * point;
-  const double bearing = std::atan2(q.y(), q.x());
-  const double beam = std::round((bearing - latest_scan_.angle_min_rad) / latest_scan_.angle_increment_rad);
-  if (beam < 0.0 || beam >= static_cast<double>(latest_scan_.ranges.size())) return true;  // out of view
+  const double beam = std::round((std::atan2(q.y(), q.x()) - latest_scan_.angle_min_rad) /
+                                 latest_scan_.angle_increment_rad);
+  if (beam < 0.0 || beam >= static_cast<double>(latest_scan_.ranges.size())) return true;
+  // An invalid beam says nothing; a beam that ended before the point (the teammate hidden behind
+  // something) leaves it to what hides it: that is nearer.
   const double range = latest_scan_.ranges[static_cast<size_t>(beam)];
-  if (std::isnan(range) || range < latest_scan_.range_min_m) return true;  // invalid: no evidence
-  // A no-return beam (+inf, or at range_max) saw free space up to range_max.
-  const double seen_free_to = range >= latest_scan_.range_max_m ? latest_scan_.range_max_m : range;
-  return seen_free_to <= q.norm() + local_map_.geometry().resolution_m;
+  return std::isnan(range) || range < latest_scan_.range_min_m;
 }
 
 void Operator::AppendTeammateOutline(const Pose2D& pose, double grow_m, double spacing_m,
@@ -131,7 +130,7 @@ void Operator::AppendTeammateOutline(const Pose2D& pose, double grow_m, double s
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing_m)));
     for (int i = 0; i < steps; ++i) {
       const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / steps);
-      if (!hidden_only || HiddenFromLaser(p)) points->push_back(p);
+      if (!hidden_only || OutOfLaserView(p)) points->push_back(p);
     }
   }
 }
@@ -373,7 +372,11 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     points_.push_back(q);
     (distance <= select_table_->startBlockingDistance() ? band_points_ : far_points_).push_back(q);
   }
-  LimitReversingToSeenGround(robot_pose, to_robot, reach);
+  // The escape is the operator's own idea, not the navigator's request: it backs off only over
+  // ground the laser has seen (the laser looks ahead only; the start corner's wall is unseen).
+  unseen_points_.clear();
+  unseen_touching_.clear();
+  if (escaping) LimitReversingToSeenGround(robot_pose, to_robot, reach);
   table_->FreeTimes(points_, &free_time_s_);
   select_table_->FreeTimes(far_points_, &select_free_s_);
   table_->FreeTimes(band_points_, &band_free_s_);

@@ -2,6 +2,7 @@
 // navigator's `cmd` and the base's `cmd_vel`. Thin adapter around op::Operator.
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "conversions.h"
 #include "coop_explore/Command.h"
 #include "coop_explore/RobotState.h"
+#include "coop_explore/common/ros/clock_timer.h"
 #include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/operator/operator.h"
 #include "coop_explore/operator/parameters.h"
@@ -66,8 +68,9 @@ class OperatorNode {
     tf_static_sub_ = nh_.subscribe("/tf_static", 50, &OperatorNode::OnTf, this);
     pending_timer_ = nh_.createWallTimer(ros::WallDuration(kPendingRetryS),
                                          [this](const ros::WallTimerEvent&) { ProcessPending(); });
-    watchdog_ = nh_.createTimer(ros::Duration(0.5 * params_.node.scan_timeout_s),
-                                &OperatorNode::OnWatchdog, this);
+    // A ClockTimer: ros::Timer polls every 1 ms of wall time under sim time.
+    watchdog_.emplace(nh_, ros::Duration(0.5 * params_.node.scan_timeout_s),
+                      [this](const ros::TimerEvent& e) { OnWatchdog(e); });
     PublishStuck(false);
   }
 
@@ -251,7 +254,7 @@ class OperatorNode {
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending_;
   ros::WallTimer pending_timer_;
   ros::Publisher cmd_vel_pub_, stuck_pub_, marker_pub_;
-  ros::Timer watchdog_;
+  std::optional<ClockTimer> watchdog_;
   SimProgressReporter progress_;
 
   DesiredMotion desired_;

@@ -31,7 +31,7 @@ struct OperatorOptions {
   double moving_obstacle_prediction_s = 1.0;   // a moving obstacle's cells are extrapolated along
                                                // its velocity this far (plus the command's delay)
   double moving_obstacle_min_speed_mps = 0.1;  // slower estimates are not extrapolated (jitter)
-  double teammate_margin_m = 0.15;             // a teammate known from its state (SetTeammates):
+  double teammate_margin_m = 0.05;             // a teammate known from its state (SetTeammates):
                                                // its outline grown by this (its pose in this
                                                // robot's map is two SLAM estimates apart)
   // Pioneer 3-AT firmware (ARIA) defaults, the same as the simulator's robot model.
@@ -103,8 +103,9 @@ struct OperatorDecision {
 // which by construction could stop in time. In stop mode only the requested direction is
 // considered. Obstacle cells already within the grown footprint (the robot got that close) only
 // forbid getting closer to them, so the robot can always move away. A robot asked to move that
-// makes no progress for stuck_time_s is stuck: it runs an escape manoeuvre (backing off, or the
-// freest arc), and stays reported stuck until it makes progress again.
+// makes no progress for stuck_time_s is stuck: it runs an escape manoeuvre (backing off over
+// ground its laser has seen, or the freest arc), and stays reported stuck until it makes progress
+// again.
 //
 // Time is whatever clock the caller uses (seconds, non-decreasing). Not thread-safe.
 class Operator {
@@ -133,9 +134,9 @@ class Operator {
 
   // The teammates known from their shared states (odom, extrapolated to the coming steps' time;
   // the same footprint as this robot), used by the steps until replaced. Their outlines, grown by
-  // teammate_margin_m, are obstacles where the latest scan did not see free space (behind the
-  // robot, outside the laser's field of view, hidden): turning in place or backing off must not
-  // swing into a robot the laser cannot see. Those with a velocity also block where they go, as
+  // teammate_margin_m, are obstacles outside the laser's field of view (behind the robot):
+  // turning in place or backing off must not swing into a robot the laser cannot see. In view,
+  // the scan is the better evidence (the state's pose is another robot's SLAM estimate). Those with a velocity also block where they go, as
   // moving obstacles do, seen or not: their state tells it before the laser's tracker can.
   void SetTeammates(std::vector<TeammateBody> teammates) { teammates_ = std::move(teammates); }
 
@@ -165,14 +166,14 @@ class Operator {
   OperatorDecision BrakeAlongLastArc(double dt_s) const;
   void UpdateStuck(const Pose2D& robot_pose, const DesiredMotion& desired, double now_s);
   void Commit(const OperatorDecision& decision, double now_s);
-  // The laser looks ahead only: backwards the robot drives only over ground it has seen (or stood
-  // on). Collects the edge of the unseen ground behind the robot (base_link at `to_robot`'s
-  // inverse) within `reach` into unseen_points_ / unseen_touching_, which bound the reverse arcs.
+  // The laser looks ahead only: the escape backs off only over ground it has seen (or stood on).
+  // Collects the edge of the unseen ground behind the robot (base_link at `to_robot`'s inverse)
+  // within `reach` into unseen_points_ / unseen_touching_, which bound the reverse arcs.
   void LimitReversingToSeenGround(const Pose2D& robot_pose, const Pose2D& to_robot, double reach);
-  // False when the latest scan saw `point` (odom) free: a beam at its bearing reached past it.
-  bool HiddenFromLaser(const Eigen::Vector2d& point) const;
+  // Whether `point` (odom) lies outside the latest scan's field of view (or its beam is invalid).
+  bool OutOfLaserView(const Eigen::Vector2d& point) const;
   // Appends the outline of a teammate's footprint at `pose` (odom), grown by `grow_m`, sampled
-  // every `spacing_m`; only the hidden points when `hidden_only`.
+  // every `spacing_m`; only the points out of the laser's view when `hidden_only`.
   void AppendTeammateOutline(const Pose2D& pose, double grow_m, double spacing_m, bool hidden_only,
                              std::vector<Eigen::Vector2d>* points) const;
 
@@ -182,7 +183,7 @@ class Operator {
   LocalMap local_map_;
   MovingObstacleTracker tracker_;
   std::vector<TeammateBody> teammates_;
-  LaserScan2D latest_scan_;  // the latest scan and its sensor pose (odom), for HiddenFromLaser
+  LaserScan2D latest_scan_;  // the latest scan and its sensor pose (odom), for OutOfLaserView
   Pose2D latest_sensor_pose_;
   bool have_scan_ = false;
 

@@ -201,6 +201,28 @@ TEST_F(OperatorTest, BoxedInIsStuckThenEscapesBackwards) {
   EXPECT_LT(min_x, -0.1);  // it backed off
 }
 
+// The same dead end, but the robot never saw the ground behind it (it started there): the escape
+// does not back off onto it (a wall may stand there, as in the start corner of the exploration
+// world). A backward request of the navigator is still followed.
+TEST_F(OperatorTest, TheEscapeDoesNotBackOntoUnseenGround) {
+  const std::vector<Segment> dead_end = {
+      {{-1.0, 0.40}, {0.55, 0.40}}, {{-1.0, -0.40}, {0.55, -0.40}}, {{0.55, -0.40}, {0.55, 0.40}}};
+  bool escaped = false;
+  double min_linear = 0.0;
+  for (const auto& d : Drive({1.0, 0.0, false}, 80, &dead_end)) {
+    escaped |= d.escaping;
+    if (d.escaping) min_linear = std::min(min_linear, d.command.linear_mps);
+  }
+  EXPECT_TRUE(escaped);
+  EXPECT_GE(min_linear, 0.0);
+  EXPECT_GT(base_.pose.x, -0.02);
+  SetUp();
+  base_ = Base{};
+  double min_requested = 0.0;
+  for (const auto& d : Drive({-1.0, 0.0, false}, 20, &dead_end)) min_requested = std::min(min_requested, d.command.linear_mps);
+  EXPECT_LT(min_requested, -0.1);
+}
+
 TEST_F(OperatorTest, StuckClearsWhenTheRequestStops) {
   const std::vector<Segment> box = {{{0.5, -1.0}, {0.5, 1.0}}};
   bool stuck = false;
@@ -354,26 +376,6 @@ TEST_F(OperatorTest, BlocksWhereATeammateIsGoing) {
   const Arc& straight = op_->arcTable().arcs()[static_cast<size_t>(op_->arcTable().NearestArc(1.0, 0.0))];
   EXPECT_NEAR(standing.free_time_s, straight.horizon_s, 1e-6);
   EXPECT_LT(crossing.free_time_s, 0.5 * straight.horizon_s);
-}
-
-// The laser looks ahead only: ground behind the robot that it never saw may hold a wall. Asked
-// to back off (avoid mode) it does not; once that ground is known free, it does.
-TEST_F(OperatorTest, NeverBacksIntoGroundItHasNotSeen) {
-  const std::vector<Segment> far_wall = {{{4.0, -3.0}, {4.0, 3.0}}};
-  double min_unseen = 1.0;
-  for (const OperatorDecision& d : Drive({-1.0, 0.0, false}, 20, &far_wall))
-    min_unseen = std::min(min_unseen, d.command.linear_mps);
-  EXPECT_GE(min_unseen, 0.0);
-  EXPECT_NEAR(base_.pose.x, 0.0, 0.02);
-  SetUp();
-  base_ = Base{};
-  for (double x = -2.5; x <= 0.0; x += 0.02)
-    for (double y = -1.0; y <= 1.0; y += 0.02) op_->mutableLocalMap()->MarkFreeIfUnknown({x, y});
-  double min_seen = 1.0;
-  for (const OperatorDecision& d : Drive({-1.0, 0.0, false}, 20, &far_wall))
-    min_seen = std::min(min_seen, d.command.linear_mps);
-  EXPECT_LT(min_seen, -0.1);
-  EXPECT_LT(base_.pose.x, -0.1);
 }
 
 // A door of the hospital world (0.95 m in a 0.15 m wall) ahead, the request steering to a carrot
