@@ -372,11 +372,12 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     points_.push_back(q);
     (distance <= select_table_->startBlockingDistance() ? band_points_ : far_points_).push_back(q);
   }
-  // The escape is the operator's own idea, not the navigator's request: it backs off only over
-  // ground the laser has seen (the laser looks ahead only; the start corner's wall is unseen).
+  // The escape is the operator's own idea, not the navigator's request: with
+  // escape_over_seen_ground_only it backs off only over ground the laser has seen (the laser
+  // looks ahead only; the start corner's wall is unseen).
   unseen_points_.clear();
   unseen_touching_.clear();
-  if (escaping) LimitReversingToSeenGround(robot_pose, to_robot, reach);
+  if (escaping && options_.escape_over_seen_ground_only) LimitReversingToSeenGround(robot_pose, to_robot, reach);
   table_->FreeTimes(points_, &free_time_s_);
   select_table_->FreeTimes(far_points_, &select_free_s_);
   table_->FreeTimes(band_points_, &band_free_s_);

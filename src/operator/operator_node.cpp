@@ -62,8 +62,9 @@ class OperatorNode {
                              ros::TransportHints().tcpNoDelay());
     scan_sub_ = nh_.subscribe(topics::kScan, 5, &OperatorNode::OnScanMessage, this,
                               ros::TransportHints().tcpNoDelay());
-    team_sub_ = nh_.subscribe(topics::kTeamStates, 50, &OperatorNode::OnTeamState, this,
-                              ros::TransportHints().tcpNoDelay());
+    if (params_.node.use_team_states)
+      team_sub_ = nh_.subscribe(topics::kTeamStates, 50, &OperatorNode::OnTeamState, this,
+                                ros::TransportHints().tcpNoDelay());
     tf_sub_ = nh_.subscribe("/tf", 50, &OperatorNode::OnTf, this, ros::TransportHints().tcpNoDelay());
     tf_static_sub_ = nh_.subscribe("/tf_static", 50, &OperatorNode::OnTf, this);
     pending_timer_ = nh_.createWallTimer(ros::WallDuration(kPendingRetryS),
@@ -204,7 +205,7 @@ class OperatorNode {
     }
     const double prediction_s =
         std::max(0.0, (now - msg->header.stamp).toSec()) + params_.node.command_latency_s;
-    core_->SetTeammates(Teammates(now));
+    if (params_.node.use_team_states) core_->SetTeammates(Teammates(now));
     const OperatorDecision decision = core_->Step(*robot, desired, now.toSec(), prediction_s);
     last_scan_time_ = now;
     last_step_time_ = now;

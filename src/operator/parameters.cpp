@@ -77,6 +77,8 @@ const std::vector<Field>& Fields() {
       COOP_REAL("scan_timeout_s", node.scan_timeout_s),
       COOP_REAL("command_latency_s", node.command_latency_s),
       COOP_BOOL("publish_markers", node.publish_markers),
+      COOP_BOOL("use_team_states", node.use_team_states),
+      COOP_BOOL("escape_over_seen_ground_only", core.escape_over_seen_ground_only),
   };
   return fields;
 }

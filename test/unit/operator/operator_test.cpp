@@ -201,12 +201,17 @@ TEST_F(OperatorTest, BoxedInIsStuckThenEscapesBackwards) {
   EXPECT_LT(min_x, -0.1);  // it backed off
 }
 
-// The same dead end, but the robot never saw the ground behind it (it started there): the escape
-// does not back off onto it (a wall may stand there, as in the start corner of the exploration
+// The same dead end, but the robot never saw the ground behind it (it started there): with
+// escape_over_seen_ground_only the escape does not back off onto it (a wall may stand there, as in the start corner of the exploration
 // world). A backward request of the navigator is still followed.
 TEST_F(OperatorTest, TheEscapeDoesNotBackOntoUnseenGround) {
   const std::vector<Segment> dead_end = {
       {{-1.0, 0.40}, {0.55, 0.40}}, {{-1.0, -0.40}, {0.55, -0.40}}, {{0.55, -0.40}, {0.55, 0.40}}};
+  const auto seen_only = [&] {
+    options_.escape_over_seen_ground_only = true;
+    op_ = std::make_unique<Operator>(options_, tables_);
+  };
+  seen_only();
   bool escaped = false;
   double min_linear = 0.0;
   for (const auto& d : Drive({1.0, 0.0, false}, 80, &dead_end)) {
@@ -217,6 +222,7 @@ TEST_F(OperatorTest, TheEscapeDoesNotBackOntoUnseenGround) {
   EXPECT_GE(min_linear, 0.0);
   EXPECT_GT(base_.pose.x, -0.02);
   SetUp();
+  seen_only();
   base_ = Base{};
   double min_requested = 0.0;
   for (const auto& d : Drive({-1.0, 0.0, false}, 20, &dead_end)) min_requested = std::min(min_requested, d.command.linear_mps);
