@@ -260,8 +260,6 @@ void Operator::LimitReversingToSeenGround(const Pose2D& robot_pose, const Pose2D
       const Eigen::Vector2d p = robot_pose * Eigen::Vector2d(dx, dy);
       if (DistanceToFootprint(fp, robot_pose, p) <= 0.0) local_map_.MarkFreeIfUnknown(p);
     }
-  unseen_points_.clear();
-  unseen_touching_.clear();
   for (const Eigen::Vector2d& centre : local_map_.UnknownEdgeCentres()) {
     const Eigen::Vector2d q = to_robot * centre;
     if (q.x() >= fp.center_x_m || std::abs(q.x()) > reach || std::abs(q.y()) > reach) continue;
@@ -322,6 +320,11 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   for (const TeammateBody& body : teammates_)
     if (near(body, 0.0)) AppendTeammateOutline(body.pose, options_.teammate_margin_m, resolution, true, &obstacles_);
   const size_t predicted_begin = obstacles_.size();
+  // Calls add(shift) for the shifts along `velocity` over the horizon, one every `spacing_m`.
+  const auto along_velocity = [&](const Eigen::Vector2d& velocity, double spacing_m, const auto& add) {
+    const int steps = static_cast<int>(std::ceil(velocity.norm() * horizon_s / spacing_m));
+    for (int k = 1; k <= steps; ++k) add(Eigen::Vector2d(velocity * (horizon_s * k / steps)));
+  };
   bool oncoming = false;  // something moves towards the robot from ahead, within the table's reach
   const auto approaches_from_ahead = [&](const Eigen::Vector2d& position, const Eigen::Vector2d& velocity) {
     const Eigen::Vector2d q = to_robot * position;
@@ -335,23 +338,19 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     if (!body.has_velocity || speed < options_.moving_obstacle_min_speed_mps || horizon_s <= 0.0) continue;
     if (!near(body, speed * horizon_s)) continue;
     oncoming |= approaches_from_ahead(body.pose.translation(), body.velocity);
-    const int steps = static_cast<int>(std::ceil(speed * horizon_s / (2.0 * resolution)));
-    for (int k = 1; k <= steps; ++k) {
-      const Eigen::Vector2d shift = body.velocity * (horizon_s * k / steps);
+    along_velocity(body.velocity, 2.0 * resolution, [&](const Eigen::Vector2d& shift) {
       AppendTeammateOutline(Pose2D{body.pose.x + shift.x(), body.pose.y + shift.y(), body.pose.theta},
                             options_.teammate_margin_m, resolution, false, &obstacles_);
-    }
+    });
   }
   for (const MovingObstacle& obstacle : tracker_.obstacles()) {
     const double speed = obstacle.velocity.norm();
     if (!obstacle.has_velocity || speed < options_.moving_obstacle_min_speed_mps) continue;
     oncoming |= approaches_from_ahead(obstacle.centroid, obstacle.velocity);
     if (horizon_s <= 0.0) continue;
-    const int steps = static_cast<int>(std::ceil(speed * horizon_s / resolution));
-    for (int k = 1; k <= steps; ++k) {
-      const Eigen::Vector2d shift = obstacle.velocity * (horizon_s * k / steps);
+    along_velocity(obstacle.velocity, resolution, [&](const Eigen::Vector2d& shift) {
       for (const Eigen::Vector2d& centre : obstacle.cells) obstacles_.push_back(centre + shift);
-    }
+    });
   }
   for (size_t i = 0; i < obstacles_.size(); ++i) {
     const Eigen::Vector2d q = to_robot * obstacles_[i];
@@ -390,21 +389,20 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
       free_time_s_[a] = std::min(free_time_s_[a], band_free_s_[a]);
     }
   }
+  const std::vector<Arc>& arcs = table_->arcs();
   if (!unseen_points_.empty() || !unseen_touching_.empty()) {
     table_->FreeTimes(unseen_points_, &unseen_free_s_);
     if (!unseen_touching_.empty()) {
       NoCloserTimes(unseen_touching_, &band_free_s_);
       for (size_t a = 0; a < unseen_free_s_.size(); ++a) unseen_free_s_[a] = std::min(unseen_free_s_[a], band_free_s_[a]);
     }
-    const std::vector<Arc>& all = table_->arcs();
-    for (size_t a = 0; a < all.size(); ++a)
-      if (all[a].linear_mps < 0.0) {
+    for (size_t a = 0; a < arcs.size(); ++a)
+      if (arcs[a].linear_mps < 0.0) {
         free_time_s_[a] = std::min(free_time_s_[a], unseen_free_s_[a]);
         select_free_s_[a] = std::min(select_free_s_[a], unseen_free_s_[a]);
       }
   }
 
-  const std::vector<Arc>& arcs = table_->arcs();
   // The fastest an arc may be driven: stopping in time (hard), slowed near obstacles (soft: it
   // never asks for more than the deceleration limit, `floor` is the slowest reachable scale).
   const auto top_scale = [&](int a, double floor) {

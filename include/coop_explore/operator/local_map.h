@@ -77,7 +77,7 @@ class LocalMap {
   // Centres (odom) of all occupied cells.
   std::vector<Eigen::Vector2d> OccupiedCentres() const;
   // Centres (odom) of the unknown cells next to (4-neighbour) a known one: the edge of what the
-  // laser has seen. The operator does not drive backwards across it (the laser looks ahead only).
+  // laser has seen. With escape_over_seen_ground_only the operator's escape does not back across it.
   std::vector<Eigen::Vector2d> UnknownEdgeCentres() const;
   // Centres (odom) of the occupied cells flagged moving (a subset of OccupiedCentres()).
   std::vector<Eigen::Vector2d> MovingCentres() const;

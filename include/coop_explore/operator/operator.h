@@ -105,9 +105,9 @@ struct OperatorDecision {
 // which by construction could stop in time. In stop mode only the requested direction is
 // considered. Obstacle cells already within the grown footprint (the robot got that close) only
 // forbid getting closer to them, so the robot can always move away. A robot asked to move that
-// makes no progress for stuck_time_s is stuck: it runs an escape manoeuvre (backing off over
-// ground its laser has seen, or the freest arc), and stays reported stuck until it makes progress
-// again.
+// makes no progress for stuck_time_s is stuck: it runs an escape manoeuvre (backing off, only
+// over ground its laser has seen with escape_over_seen_ground_only, or the freest arc), and stays
+// reported stuck until it makes progress again.
 //
 // Time is whatever clock the caller uses (seconds, non-decreasing). Not thread-safe.
 class Operator {
@@ -138,8 +138,9 @@ class Operator {
   // the same footprint as this robot), used by the steps until replaced. Their outlines, grown by
   // teammate_margin_m, are obstacles outside the laser's field of view (behind the robot):
   // turning in place or backing off must not swing into a robot the laser cannot see. In view,
-  // the scan is the better evidence (the state's pose is another robot's SLAM estimate). Those with a velocity also block where they go, as
-  // moving obstacles do, seen or not: their state tells it before the laser's tracker can.
+  // the scan is the better evidence (the state's pose is another robot's SLAM estimate). Those
+  // with a velocity also block where they go, as moving obstacles do, seen or not: their state
+  // tells it before the laser's tracker can.
   void SetTeammates(std::vector<TeammateBody> teammates) { teammates_ = std::move(teammates); }
 
   // Forgets the map, the motion state, the stuck state and the teammates.
@@ -168,8 +169,8 @@ class Operator {
   OperatorDecision BrakeAlongLastArc(double dt_s) const;
   void UpdateStuck(const Pose2D& robot_pose, const DesiredMotion& desired, double now_s);
   void Commit(const OperatorDecision& decision, double now_s);
-  // The laser looks ahead only: the escape backs off only over ground it has seen (or stood on).
-  // Collects the edge of the unseen ground behind the robot (base_link at `to_robot`'s inverse)
+  // The laser looks ahead only (escape_over_seen_ground_only): the escape backs off only over
+  // ground it has seen (or stood on). Collects the edge of the unseen ground behind the robot (base_link at `to_robot`'s inverse)
   // within `reach` into unseen_points_ / unseen_touching_, which bound the reverse arcs.
   void LimitReversingToSeenGround(const Pose2D& robot_pose, const Pose2D& to_robot, double reach);
   // Whether `point` (odom) lies outside the latest scan's field of view (or its beam is invalid).
