@@ -128,6 +128,26 @@ def stop(proc, grace_s=20.0):
             pass
 
 
+def reap_group(pgid):
+    """Stops whatever of a run's process group outlived its roslaunch (a rosmaster or a node left
+    behind when the launch died at start-up would hold the port and the CPU): SIGTERM, then
+    SIGKILL. Returns the number of signals that reached a process."""
+    reached = 0
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(pgid, sig)
+            reached += 1
+        except ProcessLookupError:
+            return reached
+        for _ in range(20):
+            try:
+                os.killpg(pgid, 0)
+            except ProcessLookupError:
+                return reached
+            time.sleep(0.1)
+    return reached
+
+
 def run_one(spec, out_dir, cfg, stop_event=None, progress=None):
     """Runs `spec`; returns its runs.jsonl record. `cfg`: speed, time_limit_s, wall_limit_s,
     port_range (first, last), launch_args. `progress(spec, dict)` is called with the evaluator's
@@ -190,6 +210,8 @@ def run_one(spec, out_dir, cfg, stop_event=None, progress=None):
                     stop(proc)
                     break
             returncode = proc.wait()
+            if reap_group(proc.pid):
+                record["reaped_leftovers"] = True
     finally:
         release_port(port)
     record["wall_time_s"] = round(time.time() - t_start, 2)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
@@ -28,6 +29,8 @@ std::vector<std::string> NavigationOptions::Validate() const {
   if (!(yield_search_m > 0.0 && yield_search_m <= 50.0)) p.push_back("yield_search_m must be in (0, 50]");
   if (!(yield_max_s >= 0.0)) p.push_back("yield_max_s must be >= 0");
   if (max_yields < 0) p.push_back("max_yields must be >= 0");
+  if (!(departure_clearance_m >= 0.0)) p.push_back("departure_clearance_m must be >= 0");
+  if (!(departure_max_wait_s >= 0.0)) p.push_back("departure_max_wait_s must be >= 0");
   for (const std::string& s : planner.Validate()) p.push_back("planner: " + s);
   for (const std::string& s : follower.Validate()) p.push_back("follower: " + s);
   return p;
@@ -89,6 +92,12 @@ namespace {
 // recovery's back-off and the operator's escape (stop mode).
 constexpr double kBackOffClearanceM = 1.3;
 
+bool AnyWithin(const std::vector<Eigen::Vector2d>& robots, const Eigen::Vector2d& position, double radius) {
+  for (const Eigen::Vector2d& robot : robots)
+    if ((robot - position).squaredNorm() <= radius * radius) return true;
+  return false;
+}
+
 bool TeammateBehind(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) {
   const Eigen::Vector2d heading(std::cos(pose.theta), std::sin(pose.theta));
   for (const Eigen::Vector2d& robot : robots) {
@@ -110,9 +119,27 @@ double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen:
 }  // namespace
 
 bool Navigation::rightOfWayWithin(const Eigen::Vector2d& position, double radius) const {
-  for (const Eigen::Vector2d& robot : right_of_way_)
-    if ((robot - position).squaredNorm() <= radius * radius) return true;
-  return false;
+  return AnyWithin(right_of_way_, position, radius);
+}
+
+std::vector<int> DepartureOrder(const std::vector<Eigen::Vector2d>& starts, double radius_m) {
+  const size_t n = starts.size();
+  // In micrometres: equal spacings give equal crowding, whatever the rounding of the sums.
+  std::vector<int64_t> crowding(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (size_t j = 0; j < n; ++j)
+      if (i != j) sum += std::max(0.0, radius_m - (starts[i] - starts[j]).norm());
+    crowding[i] = std::llround(sum * 1e6);
+  }
+  std::vector<int> by_rank(n);
+  for (size_t i = 0; i < n; ++i) by_rank[i] = static_cast<int>(i);
+  std::stable_sort(by_rank.begin(), by_rank.end(), [&](int a, int b) {
+    return crowding[static_cast<size_t>(a)] < crowding[static_cast<size_t>(b)];
+  });
+  std::vector<int> rank(n);
+  for (size_t r = 0; r < n; ++r) rank[static_cast<size_t>(by_rank[r])] = static_cast<int>(r);
+  return rank;
 }
 
 bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhead(pose, right_of_way_); }
@@ -240,6 +267,22 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   NavigationStep step;
   if (!active_) return step;
   if (!pose.isFinite()) return abort("robot pose is not finite");
+
+  if (departure_pending_) {
+    if (!departure_since_s_) departure_since_s_ = now_s;
+    if (now_s - *departure_since_s_ < options_.departure_max_wait_s &&
+        AnyWithin(depart_first_, pose.translation(), options_.departure_clearance_m)) {
+      step.status = NavigationStatus::kActive;
+      step.command.stop_at_obstacles = true;  // zero motion, and no escape manoeuvre
+      std::ostringstream why;
+      why << "leaving in turn: a teammate that leaves first is within " << options_.departure_clearance_m << " m";
+      step.reason = why.str();
+      last_progress_s_ = now_s;
+      last_plan_s_ = -std::numeric_limits<double>::infinity();  // plan afresh on leaving
+      return step;
+    }
+    departure_pending_ = false;
+  }
 
   if (yield_start_s_) {
     if (rightOfWayOnTheWay() && now_s - *yield_start_s_ < options_.yield_max_s) {

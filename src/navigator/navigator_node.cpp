@@ -59,6 +59,7 @@ struct Config {
   ExplorationLoopOptions loop;
   StrategyOptions strategy;
   std::vector<Eigen::Vector2d> robot_starts;  // map frame, from `starts`
+  std::vector<int> departure_rank;            // per robot id, DepartureOrder of robot_starts
 };
 
 // All parameters, validated; nullopt (after logging every problem) if the node must not start.
@@ -82,6 +83,7 @@ std::optional<Config> LoadConfig(const ros::NodeHandle& pnh) {
   VisitParameters(c.loop, RosParamReader{pnh, &names, &errors});
   VisitParameters(c.strategy, RosParamReader{pnh, &names, &errors});
   c.loop.robot_id = c.robot_id;
+  c.departure_rank = DepartureOrder(c.robot_starts, c.node.navigation.departure_clearance_m);
   c.loop.robot_body_radius_m = c.node.teammate_body_radius_m;
   if (c.node.base_frame.empty()) c.node.base_frame = "robot_" + std::to_string(c.robot_id) + "/base_link";
   for (const std::string& s : c.node.Validate()) errors.push_back(s);
@@ -213,6 +215,21 @@ class NavigatorNode {
     return TeammatePositions(now_s, [&](int id, const TeamMemberState& s) {
       return !Parked(s) && (!right_of_way_only || id < config_.robot_id);
     });
+  }
+
+  // The teammates that leave the start before this robot (DepartureOrder of the starts), on the
+  // move; one not heard from yet is at its start pose (at start-up the states arrive after the
+  // first goals).
+  std::vector<Eigen::Vector2d> DepartFirst(double now_s) const {
+    const std::vector<int>& rank = config_.departure_rank;
+    const size_t self = static_cast<size_t>(config_.robot_id);
+    if (self >= rank.size()) return {};
+    const auto first = [&](int id) { return id >= 0 && static_cast<size_t>(id) < rank.size() && rank[static_cast<size_t>(id)] < rank[self]; };
+    std::vector<Eigen::Vector2d> robots =
+        TeammatePositions(now_s, [&](int id, const TeamMemberState& s) { return !Parked(s) && first(id); });
+    for (int id = 0; id < static_cast<int>(rank.size()); ++id)
+      if (first(id) && !team_.count(id)) robots.push_back(config_.robot_starts[static_cast<size_t>(id)]);
+    return robots;
   }
 
   // Positions of the parked teammates (a parked robot keeps publishing its state).
@@ -390,6 +407,7 @@ class NavigatorNode {
     if (!strategy) return false;
     if (goal_source_ != GoalSource::kNone) EndNavigationGoal(false, "interrupted by exploration");
     navigation_.cancel();
+    navigation_.holdDeparture();
     exploration_ = std::make_unique<ExplorationLoop>(config_.loop, std::move(strategy));
     explore_start_s_ = ros::Time::now().toSec();
     explore_timeout_s_ = timeout_s;
@@ -524,6 +542,7 @@ class NavigatorNode {
       const bool changed = costmap_changed_;
       costmap_changed_ = false;
       navigation_.setRightOfWay(OtherRobots(now, true));
+      navigation_.setDepartFirst(DepartFirst(now));
       const NavigationStep step = navigation_.update(now, *pose, costmap_builder_.costmap(), changed, OtherRobots(now));
       carrot_ = step.carrot;
       if (step.path_changed) PublishPlan();

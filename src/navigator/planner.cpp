@@ -49,6 +49,10 @@ std::vector<std::string> PlannerOptions::Validate() const {
     problems.push_back("team_clearance_radius_m must be in [0, 5)");
   if (carved_penalty < 0 || carved_penalty > kMaxPenalty)
     problems.push_back("carved_penalty must be in [0, " + std::to_string(kMaxPenalty) + "]");
+  if (!(teammate_penalty_radius_m >= 0.0 && teammate_penalty_radius_m < 5.0))
+    problems.push_back("teammate_penalty_radius_m must be in [0, 5)");
+  if (teammate_penalty < 0 || teammate_penalty > kMaxPenalty)
+    problems.push_back("teammate_penalty must be in [0, " + std::to_string(kMaxPenalty) + "]");
   if (!(goal_search_radius_m >= 0.0 && goal_search_radius_m < 50.0))
     problems.push_back("goal_search_radius_m must be in [0, 50)");
   return problems;
@@ -84,6 +88,16 @@ std::vector<uint16_t> Planner::carvedPenalty(const Costmap& costmap, const Eigen
     if (!Finite(robot)) continue;
     CarveDisk(costmap.geometry, robot, options_.team_clearance_radius_m, value,
               [&costmap](int i) { return !costmap.isUnknown(i); }, &penalty);
+  }
+  if (options_.teammate_penalty > 0) {
+    const uint16_t teammate = static_cast<uint16_t>(options_.teammate_penalty);
+    for (const Eigen::Vector2d& robot : other_robots) {
+      if (!Finite(robot)) continue;
+      ForEachCellInDisk(costmap.geometry, robot, options_.teammate_penalty_radius_m, [&](int i) {
+        uint16_t& cell = penalty[static_cast<size_t>(i)];
+        if (cell != kBlocked && cell < teammate) cell = teammate;
+      });
+    }
   }
   return penalty;
 }

@@ -169,14 +169,16 @@ std::vector<Eigen::Vector2d> LocalMap::OccupiedCentres() const {
   return centres;
 }
 
-std::vector<Eigen::Vector2d> LocalMap::UnknownEdgeCentres() const {
+std::vector<Eigen::Vector2d> LocalMap::UnknownEdgeCentres(const Eigen::Vector2d& centre, double half_side_m) const {
   std::vector<Eigen::Vector2d> centres;
   const GridGeometry& g = cells_.geometry;
   const auto known = [&](int cx, int cy) {
     return g.contains(cx, cy) && cells_.cells[static_cast<size_t>(g.index(cx, cy))] != kUnknownCell;
   };
-  for (int cy = 0; cy < g.height; ++cy)
-    for (int cx = 0; cx < g.width; ++cx)
+  const Eigen::Vector2i c = g.worldToCell(centre);
+  const int r = static_cast<int>(std::ceil(std::max(0.0, half_side_m) / g.resolution_m));
+  for (int cy = std::max(0, c.y() - r); cy <= std::min(g.height - 1, c.y() + r); ++cy)
+    for (int cx = std::max(0, c.x() - r); cx <= std::min(g.width - 1, c.x() + r); ++cx)
       if (cells_.cells[static_cast<size_t>(g.index(cx, cy))] == kUnknownCell &&
           (known(cx - 1, cy) || known(cx + 1, cy) || known(cx, cy - 1) || known(cx, cy + 1)))
         centres.push_back(g.cellToWorld(cx, cy));

@@ -260,7 +260,7 @@ void Operator::LimitReversingToSeenGround(const Pose2D& robot_pose, const Pose2D
       const Eigen::Vector2d p = robot_pose * Eigen::Vector2d(dx, dy);
       if (DistanceToFootprint(fp, robot_pose, p) <= 0.0) local_map_.MarkFreeIfUnknown(p);
     }
-  for (const Eigen::Vector2d& centre : local_map_.UnknownEdgeCentres()) {
+  for (const Eigen::Vector2d& centre : local_map_.UnknownEdgeCentres(robot_pose.translation(), std::sqrt(2.0) * reach + outer)) {
     const Eigen::Vector2d q = to_robot * centre;
     if (q.x() >= fp.center_x_m || std::abs(q.x()) > reach || std::abs(q.y()) > reach) continue;
     const double distance = DistanceToFootprint(fp, Pose2D(), q);

@@ -42,6 +42,13 @@ struct NavigationOptions {
   double yield_search_m = 4.0;
   double yield_max_s = 30.0;
   int max_yields = 3;
+  // Robots packed together (at the team's start) leave in turn, in DepartureOrder: until its
+  // first goal is under way, a robot holds while a teammate that leaves before it is within
+  // departure_clearance_m, at most departure_max_wait_s. Robots 1 m apart can each turn in place
+  // (circumscribed radius 0.40 m); once two of them have moved to 0.8 m they cannot, and every
+  // turn swings a corner into the other. 0: off.
+  double departure_clearance_m = 1.5;
+  double departure_max_wait_s = 30.0;
   // The robot is in a narrow passage (the follower aligns before driving, slowly) when a cell of
   // the path within narrow_lookahead_m ahead, or the robot's own cell, has at least this penalty.
   // Default: with the default costmap, 0.56 m from an obstacle (e.g. in a 1 m door).
@@ -57,6 +64,13 @@ struct NavigationGoal {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // map frame
   std::optional<double> yaw_rad;                       // none: any final heading
 };
+
+// The order in which robots packed together leave their starts: the least crowded first, where
+// a robot's crowding is the sum, over the other starts within `radius_m`, of how much closer than
+// radius_m they are (ties: the lower id first). A robot among others (in a corner behind them, in
+// the middle of a row) has its way out blocked by them; one at the edge of the group has not.
+// Returns each robot's rank (0 leaves first); a strict order, so nobody waits in a circle.
+std::vector<int> DepartureOrder(const std::vector<Eigen::Vector2d>& starts, double radius_m);
 
 enum class NavigationStatus { kIdle, kActive, kRecovering, kSucceeded, kAborted };
 const char* ToString(NavigationStatus status);
@@ -85,6 +99,15 @@ class Navigation {
   // update() calls.
   void setRightOfWay(std::vector<Eigen::Vector2d> robots) { right_of_way_ = std::move(robots); }
   bool yielding() const { return yield_start_s_.has_value(); }
+  // The positions (map frame) of the teammates that leave before this robot (DepartureOrder),
+  // for the following update() calls.
+  void setDepartFirst(std::vector<Eigen::Vector2d> robots) { depart_first_ = std::move(robots); }
+  // The next goal's departure waits for those teammates to move off (see departure_clearance_m);
+  // the state after construction.
+  void holdDeparture() {
+    departure_pending_ = true;
+    departure_since_s_.reset();
+  }
   // One control cycle. `costmap_changed`: the costmap was updated since the previous call.
   NavigationStep update(double now_s, const Pose2D& pose, const Costmap& costmap, bool costmap_changed,
                         const std::vector<Eigen::Vector2d>& other_robots);
@@ -130,6 +153,9 @@ class Navigation {
   std::vector<Eigen::Vector2d> yield_ahead_;  // the way ahead when the yield started
   int yields_ = 0;
   int waits_ = 0;  // progress timeouts excused by a teammate ahead
+  std::vector<Eigen::Vector2d> depart_first_;
+  bool departure_pending_ = true;
+  std::optional<double> departure_since_s_;  // when the departure hold began
 };
 
 }  // namespace coop_explore

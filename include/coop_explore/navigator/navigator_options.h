@@ -76,12 +76,16 @@ void VisitParameters(NavigatorOptions& o, Visitor&& visit) {
   visit("yield_search_m", n.yield_search_m);
   visit("yield_max_s", n.yield_max_s);
   visit("max_yields", n.max_yields);
+  visit("departure_clearance_m", n.departure_clearance_m);
+  visit("departure_max_wait_s", n.departure_max_wait_s);
   visit("narrow_penalty", n.narrow_penalty);
   visit("narrow_lookahead_m", n.narrow_lookahead_m);
   PlannerOptions& p = n.planner;
   visit("robot_clearance_radius_m", p.robot_clearance_radius_m);
   visit("team_clearance_radius_m", p.team_clearance_radius_m);
   visit("carved_penalty", p.carved_penalty);
+  visit("teammate_penalty_radius_m", p.teammate_penalty_radius_m);
+  visit("teammate_penalty", p.teammate_penalty);
   visit("goal_search_radius_m", p.goal_search_radius_m);
   FollowerOptions& f = n.follower;
   visit("max_linear_velocity_mps", f.max_linear_velocity_mps);

@@ -23,6 +23,12 @@ struct PlannerOptions {
   // lethal radius around it, 0.40 m).
   double team_clearance_radius_m = 0.85;
   int carved_penalty = kMaxPenalty;
+  // Passable cells this close to another robot cost at least `teammate_penalty`: paths go around
+  // teammates where there is room (a robot that plans through one has to turn next to it, which
+  // a robot packed among others cannot do), yet still pass one in a door. Default: two
+  // circumscribed radii (0.40 m) plus a margin; 300 quadruples a cell's step cost. 0: off.
+  double teammate_penalty_radius_m = 1.0;
+  int teammate_penalty = 300;
   // A goal that is blocked, unknown or unreachable moves to the nearest (Euclidean) reachable cell
   // within this distance; with none there, the goal is refused.
   double goal_search_radius_m = 1.0;
@@ -70,7 +76,8 @@ class Planner {
   Plan plan(const Costmap& costmap, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
             const std::vector<Eigen::Vector2d>& other_robots = {});
 
-  // The penalty the planner searches: the costmap's with the robot carvings applied.
+  // The penalty the planner searches: the costmap's with the robot carvings and the teammates'
+  // penalties applied.
   std::vector<uint16_t> carvedPenalty(const Costmap& costmap, const Eigen::Vector2d& start,
                                       const std::vector<Eigen::Vector2d>& other_robots) const;
 

@@ -77,8 +77,9 @@ class LocalMap {
   // Centres (odom) of all occupied cells.
   std::vector<Eigen::Vector2d> OccupiedCentres() const;
   // Centres (odom) of the unknown cells next to (4-neighbour) a known one: the edge of what the
-  // laser has seen. With escape_over_seen_ground_only the operator's escape does not back across it.
-  std::vector<Eigen::Vector2d> UnknownEdgeCentres() const;
+  // laser has seen, within the square of half side `half_side_m` around `centre` (odom). With
+  // escape_over_seen_ground_only the operator's escape does not back across it.
+  std::vector<Eigen::Vector2d> UnknownEdgeCentres(const Eigen::Vector2d& centre, double half_side_m) const;
   // Centres (odom) of the occupied cells flagged moving (a subset of OccupiedCentres()).
   std::vector<Eigen::Vector2d> MovingCentres() const;
   // The cells the latest scan hit, in beam order (a cell hit by consecutive beams once): the

@@ -1,5 +1,6 @@
 #include "coop_explore/navigator/navigation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -204,6 +205,79 @@ TEST_F(NavigationTest, RecoveryDoesNotBackIntoATeammateBehind) {
   ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
   EXPECT_TRUE(nav.update(now_, pose, costmap, false, {{1.2, 4.5}}).command.stop_at_obstacles);
   EXPECT_FALSE(nav.update(now_ += kDt, pose, costmap, false, {{3.0, 4.5}}).command.stop_at_obstacles);
+}
+
+// Robots packed at the start leave in turn: a robot holds (zero motion, stop mode) while a
+// teammate that leaves first is near, and sets off once it has moved away; later goals are not
+// held again.
+TEST_F(NavigationTest, LeavesTheStartInTurn) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  Navigation nav(options_);
+  Unicycle robot;
+  robot.pose = {2.0, 4.5, 0.0};
+  NavigationGoal goal;
+  goal.position = {3.5, 2.0};
+  ASSERT_TRUE(nav.start(goal, costmap, robot.pose, {}, now_).ok());
+  Eigen::Vector2d teammate(2.0, 3.5);  // 1 m away, leaves first
+  NavigationStep step;
+  for (; now_ < 5.0; now_ += kDt) {
+    nav.setDepartFirst({teammate});
+    step = nav.update(now_, robot.pose, costmap, false, {teammate});
+    ASSERT_EQ(step.status, NavigationStatus::kActive) << step.reason;
+    EXPECT_EQ(step.command.velocity, 0.0);
+    EXPECT_EQ(step.command.turn, 0.0);
+    EXPECT_TRUE(step.command.stop_at_obstacles);
+    robot.step(step.command, kDt);
+  }
+  EXPECT_NE(step.reason.find("in turn"), std::string::npos) << step.reason;
+  teammate = {6.0, 1.5};  // it left through the door
+  nav.setDepartFirst({teammate});
+  const NavigationStep end = Drive(&nav, &robot, costmap, 60.0);
+  EXPECT_EQ(end.status, NavigationStatus::kSucceeded) << end.reason;
+  // The next goal sets off at once, even with the teammate close again.
+  goal.position = {2.0, 4.5};
+  ASSERT_TRUE(nav.start(goal, costmap, robot.pose, {}, now_).ok());
+  nav.setDepartFirst({robot.pose.translation() + Eigen::Vector2d(0.0, -1.0)});
+  step = nav.update(now_, robot.pose, costmap, false, {});
+  EXPECT_GT(std::abs(step.command.velocity) + std::abs(step.command.turn), 0.0) << step.reason;
+}
+
+// A teammate that leaves first but stays near holds the departure departure_max_wait_s at most.
+TEST_F(NavigationTest, TheDepartureHoldIsBounded) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  Navigation nav(options_);
+  const Pose2D pose{2.0, 4.5, 0.0};
+  NavigationGoal goal;
+  goal.position = {3.5, 2.0};
+  ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+  nav.setDepartFirst({{2.0, 3.5}});
+  double set_off_s = -1.0;
+  for (; now_ < options_.departure_max_wait_s + 2.0 && set_off_s < 0.0; now_ += kDt) {
+    const NavigationStep step = nav.update(now_, pose, costmap, false, {});
+    if (step.reason.find("in turn") == std::string::npos) set_off_s = now_;
+  }
+  EXPECT_NEAR(set_off_s, options_.departure_max_wait_s, 2 * kDt);
+  // With the hold off, at once.
+  options_.departure_clearance_m = 0.0;
+  Navigation eager(options_);
+  ASSERT_TRUE(eager.start(goal, costmap, pose, {}, 0.0).ok());
+  eager.setDepartFirst({{2.0, 3.5}});
+  EXPECT_EQ(eager.update(0.0, pose, costmap, false, {}).reason.find("in turn"), std::string::npos);
+}
+
+// From the outside in: in a corner triangle (the test worlds' starts) the robot in the corner,
+// boxed in by the two others, goes last; in a row the middle one; apart, by id.
+TEST(DepartureOrder, TheLeastCrowdedLeavesFirst) {
+  EXPECT_EQ(DepartureOrder({{1.0, 1.0}, {1.0, 2.0}, {2.0, 1.0}}, 1.5), (std::vector<int>{2, 0, 1}));
+  EXPECT_EQ(DepartureOrder({{1.0, 1.0}, {2.0, 1.0}, {3.0, 1.0}}, 1.5), (std::vector<int>{0, 2, 1}));
+  EXPECT_EQ(DepartureOrder({{1.0, 1.0}, {5.0, 1.0}, {9.0, 1.0}}, 1.5), (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(DepartureOrder({}, 1.5).empty());
+  // A strict order: every rank once.
+  const std::vector<int> rank = DepartureOrder({{0, 0}, {1, 0}, {0, 1}, {1, 1}, {0.5, 0.5}}, 1.5);
+  std::vector<int> sorted = rank;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(sorted, (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(rank[4], 4);  // the centre of the square
 }
 
 TEST(NavigationOptions, ValidateIncludesNestedOptions) {
