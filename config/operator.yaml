@@ -39,7 +39,7 @@ moving_history_s: 0.6                 # velocity: least-squares slope of the cen
 moving_min_history_s: 0.25            # ... once the track is this old
 moving_max_speed_mps: 1.0             # velocity estimates are clamped to this
 # Teammates known from their shared states (team_states): where the laser cannot see them.
-use_team_states: false                # off by default: robots packed at the start lock up with it (issue 4)
+use_team_states: true                 # teammates known from their shared states (the rows below)
 teammate_margin_m: 0.05               # a teammate's outline (out of the laser's view) is grown by this
 teammate_timeout_s: 1.0               # states older than this are ignored (navigators publish at 4 Hz)
 teammate_velocity_window_s: 1.0       # a teammate's velocity: its pose change over this window ...
@@ -63,7 +63,7 @@ stuck_time_s: 3.0                     # asked to move, no progress this long: st
 progress_distance_m: 0.05             # progress means moving this far ...
 progress_angle_rad: 0.15              # ... or turning this much
 escape_time_s: 2.5                    # duration of the escape manoeuvre (backing off)
-escape_over_seen_ground_only: false   # the escape backs off only over ground the laser has seen (off: see docs)
+escape_over_seen_ground_only: true    # the escape backs off only over ground the laser has seen
 
 # Node.
 cmd_timeout_s: 0.5                    # no `cmd` for this long: stop

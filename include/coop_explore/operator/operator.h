@@ -55,7 +55,7 @@ struct OperatorOptions {
   double progress_distance_m = 0.05;           // progress: moved this far ...
   double progress_angle_rad = 0.15;            // ... or turned this much
   double escape_time_s = 2.5;                  // length of the escape manoeuvre
-  bool escape_over_seen_ground_only = false;   // the escape backs off only over ground the laser
+  bool escape_over_seen_ground_only = true;    // the escape backs off only over ground the laser
                                                // has seen (off: packed start clusters lock up)
 
   // Every problem of the values, including those of the nested options (empty when valid).

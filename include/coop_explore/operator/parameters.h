@@ -16,7 +16,7 @@ struct OperatorNodeOptions {
   double scan_timeout_s = 0.5;      // no usable scan for this long: brake blind
   double command_latency_s = 0.02;  // from publishing cmd_vel until the base acts on it
   bool publish_markers = false;     // the chosen arc and footprint on `operator_markers`
-  bool use_team_states = false;     // teammates from `team_states` (Operator::SetTeammates); off:
+  bool use_team_states = true;      // teammates from `team_states` (Operator::SetTeammates); off:
                                     // robots packed at the start lock up (issue 4)
 
   std::vector<std::string> Validate() const;
