@@ -54,15 +54,13 @@ function(_coop_register_exploration_tests)
       DEPENDENCIES ${targets})
   endforeach()
 endfunction()
-# In lockstep (speed 0) a run takes 20-60 s wall. Not in CI for now: robots touched (robot-robot
-# contacts, 1-7 each) in 9 of 46 runs across strategies in session 4 (global_utility 6 of 22,
-# multiwave 2 of 8, local_utility 1 of 7, the others 0 of 3 each), and session 3's code (c6b5f99)
-# does the same (global_utility 1 of 6): the operator does not keep robots apart in every
-# encounter (issue 4). Run them with scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON (then scripts/test),
-# or one by hand:
+# In lockstep (speed 0) a run takes 25-60 s wall here. In CI since session 6: the robots packed at
+# the start used to touch (9 of 46 runs in session 4) or lock up; with leaving the start in turn
+# (navigator departure_clearance_m) and the operator's team states, 24 of 24 runs across the 6
+# strategies had 0 contacts. -DCOOP_EXPLORATION_TESTS=OFF leaves them out; one by hand:
 #   rostest coop_explore exploration.test strategy:=minpos
-option(COOP_FULL_SYSTEM_TESTS "Register the full-system exploration rostest for all 6 strategies" OFF)
-if(COOP_FULL_SYSTEM_TESTS)
+option(COOP_EXPLORATION_TESTS "Register the full-system exploration rostest for all 6 strategies" ON)
+if(COOP_EXPLORATION_TESTS)
   set(COOP_EXPLORATION_TEST_STRATEGIES
       nearest_frontier multiwave multiwave_wait minpos local_utility global_utility)
 else()
