@@ -18,12 +18,11 @@ if(CATKIN_ENABLE_TESTING AND _coop_team_complete)
   find_package(rostest REQUIRED)
   add_rostest(test/integration/team_launch.test ARGS robots:=3 DEPENDENCIES ${_coop_team_targets})
 endif()
-# A short batch end to end (4 runs of 3 robots in a small world, each on its own roscore). Its runs
-# depend on full exploration, which still varies (issue 7's note: in the last CI-like run robots
-# 0 and 1 never moved and navigator 1 reported FAILED), so it registers only with the other
-# full-system tests: scripts/build -DCOOP_FULL_SYSTEM_TESTS=ON.
-option(COOP_FULL_SYSTEM_TESTS "Register the full-system exploration tests" OFF)
-if(CATKIN_ENABLE_TESTING AND _coop_team_complete AND COOP_FULL_SYSTEM_TESTS)
+# A short batch end to end (4 runs of 3 robots in a small world, each on its own roscore, about
+# 150 s wall here). In CI since robots leave the start in turn (before, robots 0 and 1 of the start
+# triangle could lock up and a navigator reported FAILED); -DCOOP_EXPERIMENT_TEST=OFF leaves it out.
+option(COOP_EXPERIMENT_TEST "Register the experiment runner's end-to-end test" ON)
+if(CATKIN_ENABLE_TESTING AND _coop_team_complete AND COOP_EXPERIMENT_TEST)
   catkin_add_nosetests(test/integration/experiment_test.py TIMEOUT 1500
     DEPENDENCIES ${_coop_team_targets})
 endif()
