@@ -184,13 +184,28 @@ void Navigation::startYield(double now_s, const Pose2D& pose, const Costmap& cos
   }
   follower_.clear();
   if (start < 0) return;
+  // The ways of the teammates with right of way to their targets, as far as a refuge could be.
+  std::vector<std::vector<Eigen::Vector2d>> their_ways;
+  for (size_t i = 0; i < right_of_way_.size() && i < right_of_way_targets_.size(); ++i) {
+    if (!right_of_way_targets_[i].allFinite()) continue;
+    // Its way as if this robot were not there (it is about to leave it).
+    const Plan way = planner_.plan(costmap, right_of_way_[i], right_of_way_targets_[i]);
+    if (!way.ok()) continue;
+    std::vector<Eigen::Vector2d> near;
+    for (const Eigen::Vector2d& p : way.points) {
+      near.push_back(p);
+      if ((p - pose.translation()).norm() > 2.0 * options_.yield_search_m) break;
+    }
+    their_ways.push_back(std::move(near));
+  }
   const std::vector<uint16_t> penalty = planner_.carvedPenalty(costmap, pose.translation(), other_robots);
   WavefrontOptions wave_options;
   // Penalties at most triple a step near walls: the search reaches about yield_search_m.
   wave_options.max_cost = static_cast<uint32_t>(3.0 * options_.yield_search_m / g.resolution_m * kStraightStep);
   const WavefrontResult wave = ComputeWavefront(g, penalty, {{start, 0, 0}}, wave_options);
-  // The nearest (by travel) cell at least yield_clearance_m off the way ahead; where there is
-  // none (a corridor), being off it by up to that much is worth twice the driving.
+  // The nearest (by travel) cell at least yield_clearance_m off the way ahead and off the ways of
+  // the teammates with right of way; where there is none (a corridor), being off them by up to
+  // that much is worth twice the driving.
   constexpr double kOffPathWeight = 2.0;
   const double wanted_off = options_.yield_clearance_m;
   int best_cell = -1;
@@ -201,7 +216,8 @@ void Navigation::startYield(double now_s, const Pose2D& pose, const Costmap& cos
     if ((p - pose.translation()).norm() > options_.yield_search_m ||
         rightOfWayWithin(p, options_.yield_clearance_m))
       continue;
-    const double off = std::min(wanted_off, DistanceToPolyline(ahead, p));
+    double off = std::min(wanted_off, DistanceToPolyline(ahead, p));
+    for (const std::vector<Eigen::Vector2d>& way : their_ways) off = std::min(off, DistanceToPolyline(way, p));
     const double travel_m = wave.cost[static_cast<size_t>(cell)] * g.resolution_m / kStraightStep;
     const double score = travel_m + (off < wanted_off ? 1e3 + kOffPathWeight * (wanted_off - off) : 0.0);
     if (score < best_score) {

@@ -209,12 +209,9 @@ class NavigatorNode {
   }
 
   // Positions of the other robots on the move heard from recently (carved out of the costmap
-  // when planning, yielded to); `right_of_way_only`: only those this robot gives way to (lower
-  // ids).
-  std::vector<Eigen::Vector2d> OtherRobots(double now_s, bool right_of_way_only = false) const {
-    return TeammatePositions(now_s, [&](int id, const TeamMemberState& s) {
-      return !Parked(s) && (!right_of_way_only || id < config_.robot_id);
-    });
+  // and avoided when planning).
+  std::vector<Eigen::Vector2d> OtherRobots(double now_s) const {
+    return TeammatePositions(now_s, [](int, const TeamMemberState& s) { return !Parked(s); });
   }
 
   // The teammates that leave the start before this robot (DepartureOrder of the starts), on the
@@ -230,6 +227,18 @@ class NavigatorNode {
     for (int id = 0; id < static_cast<int>(rank.size()); ++id)
       if (first(id) && !team_.count(id)) robots.push_back(config_.robot_starts[static_cast<size_t>(id)]);
     return robots;
+  }
+
+  // The teammates this robot gives way to (lower ids, on the move, heard from recently) and their
+  // targets, for the navigation.
+  void SetRightOfWay(double now_s) {
+    std::vector<Eigen::Vector2d> robots, targets;
+    for (const auto& [id, state] : team_)
+      if (id < config_.robot_id && !Parked(state) && std::abs(now_s - state.stamp_s) <= options_.team_state_timeout_s) {
+        robots.push_back(state.pose.translation());
+        targets.push_back(state.has_target ? state.target : Eigen::Vector2d::Constant(std::nan("")));
+      }
+    navigation_.setRightOfWay(std::move(robots), std::move(targets));
   }
 
   // Positions of the parked teammates (a parked robot keeps publishing its state).
@@ -541,7 +550,7 @@ class NavigatorNode {
     if (navigation_.active()) {
       const bool changed = costmap_changed_;
       costmap_changed_ = false;
-      navigation_.setRightOfWay(OtherRobots(now, true));
+      SetRightOfWay(now);
       navigation_.setDepartFirst(DepartFirst(now));
       const NavigationStep step = navigation_.update(now, *pose, costmap_builder_.costmap(), changed, OtherRobots(now));
       carrot_ = step.carrot;

@@ -96,8 +96,13 @@ class Navigation {
              const std::vector<Eigen::Vector2d>& other_robots, double now_s);
   void cancel();
   // The positions (map frame) of the teammates this robot gives way to, for the following
-  // update() calls.
-  void setRightOfWay(std::vector<Eigen::Vector2d> robots) { right_of_way_ = std::move(robots); }
+  // update() calls; `targets` (empty, or one per robot, NaN where it has none): where they go.
+  // A refuge keeps yield_clearance_m off their planned ways to those targets too (where there is
+  // room): a robot that waits where its teammate comes out of a door blocks it again.
+  void setRightOfWay(std::vector<Eigen::Vector2d> robots, std::vector<Eigen::Vector2d> targets = {}) {
+    right_of_way_ = std::move(robots);
+    right_of_way_targets_ = std::move(targets);
+  }
   bool yielding() const { return yield_start_s_.has_value(); }
   // The positions (map frame) of the teammates that leave before this robot (DepartureOrder),
   // for the following update() calls.
@@ -149,6 +154,7 @@ class Navigation {
   std::optional<double> recovery_start_s_;
   size_t followed_segment_ = 0;
   std::vector<Eigen::Vector2d> right_of_way_;
+  std::vector<Eigen::Vector2d> right_of_way_targets_;
   std::optional<double> yield_start_s_;
   std::vector<Eigen::Vector2d> yield_ahead_;  // the way ahead when the yield started
   int yields_ = 0;

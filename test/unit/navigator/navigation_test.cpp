@@ -207,6 +207,42 @@ TEST_F(NavigationTest, RecoveryDoesNotBackIntoATeammateBehind) {
   EXPECT_FALSE(nav.update(now_ += kDt, pose, costmap, false, {{3.0, 4.5}}).command.stop_at_obstacles);
 }
 
+// The refuge also keeps off the way the teammate with right of way is going to take (known from
+// its shared target), not only off the yielding robot's own way: waiting where the teammate comes
+// out of the door would block it again.
+TEST_F(NavigationTest, TheRefugeKeepsOffTheWayOfTheTeammateWithRightOfWay) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  const Eigen::Vector2d teammate(4.3, 1.5), its_target(8.0, 4.5);
+  const std::vector<Eigen::Vector2d> its_way =
+      Planner(options_.planner).plan(costmap, teammate, its_target).points;
+  const auto refuge_distance_to_its_way = [&](bool share_target) {
+    Navigation nav(options_);
+    Unicycle robot;
+    robot.pose = {6.2, 1.5, M_PI};
+    NavigationGoal goal;
+    goal.position = {2.0, 1.5};
+    double now = 0.0;
+    EXPECT_TRUE(nav.start(goal, costmap, robot.pose, {}, now).ok());
+    if (share_target)
+      nav.setRightOfWay({teammate}, {its_target});
+    else
+      nav.setRightOfWay({teammate});
+    // Blocked by the teammate (no progress) until it yields, then to the refuge.
+    for (; now < options_.yield_after_s + 0.5; now += kDt) nav.update(now, robot.pose, costmap, false, {teammate});
+    EXPECT_TRUE(nav.yielding());
+    for (const double end = now + 20.0; now < end; now += kDt)
+      robot.step(nav.update(now, robot.pose, costmap, false, {teammate}).command, kDt);
+    EXPECT_TRUE(nav.yielding());
+    double closest = 1e9;
+    for (const Eigen::Vector2d& p : its_way) closest = std::min(closest, (p - robot.pose.translation()).norm());
+    return closest;
+  };
+  const double blind = refuge_distance_to_its_way(false);
+  const double informed = refuge_distance_to_its_way(true);
+  EXPECT_GE(informed, options_.yield_clearance_m - 0.3) << "without the target: " << blind;
+  EXPECT_LT(blind, options_.yield_clearance_m - 0.3) << "the scenario must need the target";
+}
+
 // Robots packed at the start leave in turn: a robot holds (zero motion, stop mode) while a
 // teammate that leaves first is near, and sets off once it has moved away; later goals are not
 // held again.
