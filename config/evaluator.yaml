@@ -32,7 +32,8 @@ progress_period_s: 2.0
 # once every robot publishes the topics below (relative to robot_i), and the run starts then.
 start_gate: false
 start_gate_topics: [state, map, cmd_vel]
-# Wall-clock limit of the wait; then it resumes anyway and notes it in the result [s].
+# Wall-clock limit of the wait; then the run ends at once as incomplete, naming the topics that
+# still have no publisher (a node that did not start, e.g. one that refused a parameter) [s].
 start_gate_timeout_s: 120.0
 # Free-form description of the run (world, strategy, seed, speed, run id) copied into the JSON.
 run_info: {}

@@ -150,9 +150,16 @@ class EvaluatorNode:
         if rospy.is_shutdown():
             return
         if missing:
-            rospy.logwarn("evaluator: start gate timed out after %.0f s, still missing %s; "
-                          "resuming anyway", self.io["start_gate_timeout_s"], sorted(missing))
+            # A node that never came up (e.g. one that refused a parameter and exited) would
+            # leave its robot idle until the time limit: end the run now, saying which.
+            reason = ("start gate: after %.0f s (wall) still no publisher of %s: a node did not "
+                      "start (see its log)" % (self.io["start_gate_timeout_s"], sorted(missing)))
+            rospy.logerr("evaluator: %s", reason)
             self.start_gate = "timeout, missing %s" % sorted(missing)
+            with self.lock:
+                self.core.abort(rospy.get_time(), reason)
+            self.finish()
+            return
         else:
             time.sleep(1.0)  # let the subscriptions of the new publishers connect
             self.start_gate = "opened"

@@ -240,8 +240,9 @@ def run_one(spec, out_dir, cfg, stop_event=None, progress=None):
         record.update(status=outcome, reason=result.get("reason", ""))
     else:
         died = died_processes(log_dir)
+        said = (result or {}).get("reason")  # e.g. the evaluator's start gate: a node did not start
         record.update(status=batch.CRASHED,
-                      reason=("; ".join(died) if died else
+                      reason=("; ".join(died) if died else said if said else
                               "launch exited (code %s) without a result" % returncode))
         record["log_tail"] = log_tail(log_dir)
     return record

@@ -5,6 +5,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/integration/team_rviz_test.py TIMEOUT 120)
 endif()
 coop_add_rostest(test/integration/evaluator_coverage.test)
+coop_add_rostest(test/integration/evaluator_start_gate.test)
 
 # The whole team: only where every node of it is built (COOP_MODULES may be a subset).
 set(_coop_team_targets simulator operator mapper navigator gateway)
