@@ -31,6 +31,7 @@ min_progress_m: 0.3            # ... progress = the remaining path shrank by thi
 recovery_duration_s: 4.0       # a recovery backs off (first half) and turns towards the path (second half)
 recovery_backoff_fraction: 0.3 # reverse speed of the back-off, fraction of max_linear_velocity_mps
 max_recoveries: 2              # after this many recoveries without progress the goal is aborted
+recovery_half_width_m: 0.2525  # the back-off goes only over ground the map knows as free, this half width of the body (else it only turns)
 # right of way between teammates (lower robot id first), from the team's states
 yield_after_s: 3.0             # no progress this long with a teammate of right of way within yield_radius_m: yield ...
 yield_radius_m: 2.0            # ... to a refuge off the own path ahead, not in a narrow passage ...

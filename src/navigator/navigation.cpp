@@ -20,6 +20,8 @@ std::vector<std::string> NavigationOptions::Validate() const {
   if (!(recovery_backoff_fraction >= 0.0 && recovery_backoff_fraction <= 1.0))
     p.push_back("recovery_backoff_fraction must be in [0, 1]");
   if (max_recoveries < 0) p.push_back("max_recoveries must be >= 0");
+  if (!(recovery_half_width_m >= 0.0 && recovery_half_width_m < 2.0))
+    p.push_back("recovery_half_width_m must be in [0, 2)");
   if (narrow_penalty < 1 || narrow_penalty > kMaxPenalty)
     p.push_back("narrow_penalty must be in [1, " + std::to_string(kMaxPenalty) + "]");
   if (!(narrow_lookahead_m >= 0.0)) p.push_back("narrow_lookahead_m must be >= 0");
@@ -105,6 +107,22 @@ bool TeammateBehind(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robo
     if (to.dot(heading) < 0.0 && to.norm() < kBackOffClearanceM) return true;
   }
   return false;
+}
+
+// Whether the ground the recovery's back-off would cover is known free in the map: the laser
+// looks ahead only, so the costmap (the team's map) is all the robot knows of what is behind it.
+// Checked along the centre line and the two sides of the body, over the back-off plus the
+// clearance radius behind the centre.
+bool KnownFreeBehind(const Costmap& costmap, const Pose2D& pose, double backoff_m, double rear_m,
+                     double half_width_m) {
+  const GridGeometry& g = costmap.geometry;
+  const double step = 0.5 * g.resolution_m;
+  for (double x = 0.0; x <= backoff_m + rear_m; x += step)
+    for (const double y : {-half_width_m, 0.0, half_width_m}) {
+      const int cell = g.worldToIndex(pose * Eigen::Vector2d(-x, y));
+      if (cell < 0 || !costmap.isFree(cell)) return false;
+    }
+  return true;
 }
 
 double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
@@ -355,8 +373,13 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   if (recovery_start_s_) {
     step.status = NavigationStatus::kRecovering;
     const double elapsed = now_s - *recovery_start_s_;
-    // The laser does not see behind the robot: never back off into a teammate there.
-    if (elapsed < 0.5 * options_.recovery_duration_s && !TeammateBehind(pose, other_robots)) {
+    // The laser does not see behind the robot: never back off into a teammate there, nor over
+    // ground the map does not know as free.
+    const double backoff_m = options_.recovery_backoff_fraction * options_.follower.max_linear_velocity_mps *
+                             0.5 * options_.recovery_duration_s;
+    if (elapsed < 0.5 * options_.recovery_duration_s && !TeammateBehind(pose, other_robots) &&
+        KnownFreeBehind(costmap, pose, backoff_m, options_.planner.robot_clearance_radius_m,
+                        options_.recovery_half_width_m)) {
       step.command.velocity = -options_.recovery_backoff_fraction;
       step.reason = "recovery: backing off";
     } else {

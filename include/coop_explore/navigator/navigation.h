@@ -27,6 +27,10 @@ struct NavigationOptions {
   double recovery_duration_s = 4.0;
   double recovery_backoff_fraction = 0.3;  // reverse speed during the first half of a recovery
   int max_recoveries = 2;
+  // The back-off only goes over ground the map knows as free, for this half width of the body
+  // (the Pioneer 3-AT's) and the planner's robot_clearance_radius_m behind its centre: the laser
+  // looks ahead only. Otherwise (or with a teammate right behind) the recovery only turns.
+  double recovery_half_width_m = 0.2525;
   // Right of way between teammates (the lower robot id goes first): a robot without progress for
   // yield_after_s while a teammate with right of way is within yield_radius_m ahead of it (e.g. the
   // two meet in a door; not one behind it on the same way) yields: it drives to a refuge within yield_search_m (off its own path ahead, at least

@@ -70,6 +70,7 @@ void VisitParameters(NavigatorOptions& o, Visitor&& visit) {
   visit("recovery_duration_s", n.recovery_duration_s);
   visit("recovery_backoff_fraction", n.recovery_backoff_fraction);
   visit("max_recoveries", n.max_recoveries);
+  visit("recovery_half_width_m", n.recovery_half_width_m);
   visit("yield_after_s", n.yield_after_s);
   visit("yield_radius_m", n.yield_radius_m);
   visit("yield_clearance_m", n.yield_clearance_m);

@@ -243,6 +243,27 @@ TEST_F(NavigationTest, TheRefugeKeepsOffTheWayOfTheTeammateWithRightOfWay) {
   EXPECT_LT(blind, options_.yield_clearance_m - 0.3) << "the scenario must need the target";
 }
 
+// The laser does not see behind the robot: the recovery backs off only over ground the map knows
+// as free; with unknown ground behind it turns only.
+TEST_F(NavigationTest, RecoveryDoesNotBackOntoUnknownGround) {
+  OccupancyGrid grid = grid_;
+  FillBox(&grid, 0.0, 3.5, 1.6, 5.5, kUnknown);  // behind the robot, never seen
+  const Costmap costmap = BuildCostmap(grid, CostmapOptions{});
+  Navigation nav(options_);
+  const Pose2D pose{2.0, 4.5, 0.0};
+  NavigationGoal goal;
+  goal.position = {8.0, 4.5};
+  ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+  bool recovered = false;
+  for (; now_ < options_.progress_timeout_s + options_.recovery_duration_s; now_ += kDt) {
+    const NavigationStep step = nav.update(now_, pose, costmap, false, {});
+    if (step.status != NavigationStatus::kRecovering) continue;
+    recovered = true;
+    EXPECT_GE(step.command.velocity, 0.0) << "at " << now_ << ": " << step.reason;
+  }
+  EXPECT_TRUE(recovered);
+}
+
 // Robots packed at the start leave in turn: a robot holds (zero motion, stop mode) while a
 // teammate that leaves first is near, and sets off once it has moved away; later goals are not
 // held again.
