@@ -32,6 +32,14 @@ std::vector<std::string> FollowerOptions::Validate() const {
 
 PathFollower::PathFollower(const FollowerOptions& options) : options_(options) {}
 
+double PathFollower::approachVelocityFraction(double goal_distance_m) const {
+  const double cruise = options_.cruise_velocity_fraction, low = options_.min_velocity_fraction;
+  if (!(options_.slowdown_distance_m > 0.0)) return cruise;
+  // Constant deceleration: the squared speed falls linearly with the distance.
+  const double into_ramp = std::clamp((goal_distance_m - options_.goal_tolerance_m) / options_.slowdown_distance_m, 0.0, 1.0);
+  return std::sqrt(low * low + (cruise * cruise - low * low) * into_ramp);
+}
+
 void PathFollower::setPath(const std::vector<Eigen::Vector2d>& path, std::optional<double> goal_yaw_rad) {
   path_ = path;
   goal_yaw_rad_ = goal_yaw_rad;
@@ -123,9 +131,7 @@ FollowerOutput PathFollower::update(const Pose2D& pose, bool narrow) {
   if (alignment > 0.0) {
     const double cruise = narrow ? std::min(options_.cruise_velocity_fraction, options_.narrow_velocity_fraction)
                                  : options_.cruise_velocity_fraction;
-    double v = cruise * alignment;
-    if (options_.slowdown_distance_m > 0.0)
-      v *= std::min(1.0, goal_distance / options_.slowdown_distance_m);
+    const double v = alignment * std::min(cruise, approachVelocityFraction(goal_distance));
     out.command.velocity = std::max(v, options_.min_velocity_fraction);
   }
   // Final approach and narrow passages: no avoidance detours (they would push the robot askew

@@ -2,14 +2,27 @@
 """Test helper standing in for the mappers in the navigator's rostests: republishes the
 simulator's ground-truth map (/sim/map, frame `world`) as every robot's `robot_<i>/map` (frame
 `map`, which coincides with `world` in simulation), latched, and localizes each robot perfectly as
-a mapper would: `map -> robot_<i>/odom` = ground truth x (odom -> base_link)^-1 at the ground-truth
-stamp (with odometry noise on, a static start-pose transform would let the robot drift off its
-plan). Before the first ground truth, the start pose (odometry starts at identity there).
+a mapper would: `map -> robot_<i>/odom` = ground truth x odometry^-1, from the simulator's
+`robot_<i>/base_pose_ground_truth` and `robot_<i>/odom` of the same stamp (the odometry message
+carries the pose of the `odom -> base_link` tf of that stamp; with odometry noise on, a static
+start-pose transform would let the robot drift off its plan). Before the first ground truth, the
+start pose (odometry starts at identity there).
+
+The correction is stamped CORRECTION_HORIZON_S after the ground truth it comes from, as the
+mapper stamps its latest correction `now`: a lookup of `map -> base_link` at the latest time then
+ends at the simulator's latest odometry, not at the last ground truth this (Python) node got
+through (with the ground truth's own stamp the navigator's pose lagged the ground truth by up to
+1 s of sim time at speed 8 on a loaded machine). map -> odom changes only by the odometry's drift:
+millimetres over the horizon.
+
+Nothing here waits in sim time (an earlier version waited for the odometry tf with a timeout in
+sim time, which in lockstep stalled the clock until the simulator gave up waiting for this node).
 In lockstep (/sim/lockstep) it reports its progress on /sim/progress like the robot nodes, so the
 clock waits for the localization (include/coop_explore/common/ros/sim_progress.h).
 Params: ~robots (int), ~starts ("x y yaw; ..." as the simulator's; empty: /sim/starts)."""
 
 import math
+import threading
 
 import rospy
 import tf2_ros
@@ -18,6 +31,11 @@ from nav_msgs.msg import OccupancyGrid, Odometry
 from coop_explore.msg import SimProgress
 
 ODOM_PERIOD_S = 0.05  # the simulator's ground truth rate (config/simulator.yaml odom_rate_hz)
+# In lockstep the clock runs at most ODOM_PERIOD_S + lockstep_lag_s (config/simulator.yaml, 0.1 s)
+# past the last ground truth localized here: the horizon covers that, with one period to spare.
+CORRECTION_HORIZON_S = 0.2
+# Unpaired messages kept per robot and topic (a few odometry periods).
+PENDING_MAX = 20
 
 
 def parse_starts(text):
@@ -27,6 +45,68 @@ def parse_starts(text):
             x, y, yaw = (float(v) for v in part.split())
             poses.append((x, y, yaw))
     return poses
+
+
+def pose_of(msg):
+    p, q = msg.pose.pose.position, msg.pose.pose.orientation
+    return (p.x, p.y, 2.0 * math.atan2(q.z, q.w))
+
+
+def map_to_odom(truth, odom, stamp, i):
+    """map -> robot_<i>/odom = truth * odom^-1 (2D poses), stamped `stamp`."""
+    yaw = truth[2] - odom[2]
+    c, s = math.cos(yaw), math.sin(yaw)
+    t = TransformStamped()
+    t.header.stamp = stamp
+    t.header.frame_id = "map"
+    t.child_frame_id = "robot_%d/odom" % i
+    t.transform.translation.x = truth[0] - (c * odom[0] - s * odom[1])
+    t.transform.translation.y = truth[1] - (s * odom[0] + c * odom[1])
+    t.transform.rotation.z = math.sin(yaw / 2)
+    t.transform.rotation.w = math.cos(yaw / 2)
+    return t
+
+
+class Localizer:
+    """Pairs the ground truth and odometry of each robot by stamp and broadcasts the correction;
+    in lockstep reports progress once every robot is localized up to a stamp."""
+
+    def __init__(self, robots, starts, lockstep):
+        self.lock = threading.Lock()
+        self.broadcaster = tf2_ros.TransformBroadcaster()
+        self.lockstep = lockstep
+        self.progress_pub = rospy.Publisher("/sim/progress", SimProgress, queue_size=10, latch=True)
+        self.truth = [dict() for _ in range(robots)]  # stamp (ns) -> pose
+        self.odom = [dict() for _ in range(robots)]
+        self.localized = [None] * robots
+        now = rospy.Time.now()
+        self.broadcaster.sendTransform([map_to_odom(starts[i], (0.0, 0.0, 0.0), now, i) for i in range(robots)])
+        for i in range(robots):
+            rospy.Subscriber("/robot_%d/base_pose_ground_truth" % i, Odometry, self.on_message,
+                             (i, self.truth, self.odom), queue_size=20)
+            rospy.Subscriber("/robot_%d/odom" % i, Odometry, self.on_message, (i, self.odom, self.truth),
+                             queue_size=20)
+
+    def on_message(self, msg, args):
+        i, mine, other = args
+        stamp = msg.header.stamp
+        with self.lock:
+            key = stamp.to_nsec()
+            mine[i][key] = pose_of(msg)
+            if key not in other[i]:
+                for old in sorted(mine[i])[:-PENDING_MAX]:
+                    del mine[i][old]
+                return
+            truth, odom = self.truth[i].pop(key), self.odom[i].pop(key)
+            # Older unpaired messages will not be paired any more.
+            for pending in (self.truth[i], self.odom[i]):
+                for old in [k for k in pending if k < key]:
+                    del pending[old]
+            self.broadcaster.sendTransform(map_to_odom(truth, odom, stamp + rospy.Duration(CORRECTION_HORIZON_S), i))
+            self.localized[i] = stamp
+            if self.lockstep and all(s is not None for s in self.localized):
+                self.progress_pub.publish(SimProgress(node=rospy.get_name(),
+                                                      until=min(self.localized) + rospy.Duration(ODOM_PERIOD_S)))
 
 
 def main():
@@ -41,65 +121,8 @@ def main():
     if len(starts) < robots:
         rospy.logfatal("navigator_fake_mapper: %d start poses for %d robots", len(starts), robots)
         return
-    transforms = []
-    for i in range(robots):
-        x, y, yaw = starts[i]
-        t = TransformStamped()
-        t.header.stamp = rospy.Time(0)
-        t.header.frame_id = "map"
-        t.child_frame_id = "robot_%d/odom" % i
-        t.transform.translation.x = x
-        t.transform.translation.y = y
-        t.transform.rotation.z = math.sin(yaw / 2)
-        t.transform.rotation.w = math.cos(yaw / 2)
-        transforms.append(t)
-    broadcaster = tf2_ros.TransformBroadcaster()
-    for t in transforms:
-        t.header.stamp = rospy.Time.now()
-    broadcaster.sendTransform(transforms)
-    buffer = tf2_ros.Buffer(rospy.Duration(10.0))
-    tf2_ros.TransformListener(buffer)
-
-    def localize(msg, i):
-        try:
-            odom = buffer.lookup_transform("robot_%d/odom" % i, "robot_%d/base_link" % i,
-                                           msg.header.stamp, rospy.Duration(0.5))
-        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
-                tf2_ros.ConnectivityException) as e:
-            rospy.logwarn_throttle(5.0, "fake_mapper: robot %d: no odometry at %.2f s: %s",
-                                   i, msg.header.stamp.to_sec(), e)
-            return
-        p, q = msg.pose.pose.position, msg.pose.pose.orientation
-        truth = (p.x, p.y, 2.0 * math.atan2(q.z, q.w))
-        o = odom.transform
-        odom_pose = (o.translation.x, o.translation.y, 2.0 * math.atan2(o.rotation.z, o.rotation.w))
-        # map->odom = truth * odom^-1
-        yaw = truth[2] - odom_pose[2]
-        c, s_ = math.cos(yaw), math.sin(yaw)
-        t = TransformStamped()
-        t.header.stamp = msg.header.stamp
-        t.header.frame_id = "map"
-        t.child_frame_id = "robot_%d/odom" % i
-        t.transform.translation.x = truth[0] - (c * odom_pose[0] - s_ * odom_pose[1])
-        t.transform.translation.y = truth[1] - (s_ * odom_pose[0] + c * odom_pose[1])
-        t.transform.rotation.z = math.sin(yaw / 2)
-        t.transform.rotation.w = math.cos(yaw / 2)
-        broadcaster.sendTransform(t)
-
     lockstep = rospy.get_param("/use_sim_time", False) and rospy.get_param("/sim/lockstep", False)
-    progress_pub = rospy.Publisher("/sim/progress", SimProgress, queue_size=10, latch=True)
-    localized = [None] * robots
-
-    def localize_and_report(msg, i):
-        localize(msg, i)
-        localized[i] = msg.header.stamp
-        if lockstep and all(s is not None for s in localized):
-            progress_pub.publish(SimProgress(node=rospy.get_name(),
-                                             until=min(localized) + rospy.Duration(ODOM_PERIOD_S)))
-
-    for i in range(robots):
-        rospy.Subscriber("/robot_%d/base_pose_ground_truth" % i, Odometry, localize_and_report, i,
-                         queue_size=5)
+    Localizer(robots, starts, lockstep)
     pubs = [rospy.Publisher("/robot_%d/map" % i, OccupancyGrid, queue_size=1, latch=True)
             for i in range(robots)]
 

@@ -24,7 +24,12 @@ struct FollowerOptions {
   double turn_gain_per_s = 2.0;
   // Heading errors larger than this are turned in place (no forward motion).
   double turn_in_place_angle_rad = 0.6;
-  // Forward speed ramps down linearly within this distance of the goal, not below min fraction.
+  // Forward speed ramps down from the cruise speed to min_velocity_fraction over this distance
+  // before the goal tolerance, at constant deceleration: the robot reaches the tolerance at the
+  // minimum speed and stops within centimetres of where the goal is reached (a ramp it cannot
+  // brake along lets it coast on 0.1-0.25 m, out of the tolerance when it entered it sideways or
+  // turns to the goal heading). The deceleration is (cruise^2 - min^2) x max_linear_velocity_mps^2
+  // / (2 slowdown_distance_m): 0.275 m/s^2 by default, within the Pioneer's 0.3 m/s^2.
   double slowdown_distance_m = 1.0;
   double min_velocity_fraction = 0.15;
   // The goal is reached within this distance, and (if the goal has a heading) this heading error.
@@ -87,6 +92,10 @@ class PathFollower {
   FollowerOutput update(const Pose2D& pose, bool narrow = false);
 
   const FollowerOptions& options() const { return options_; }
+
+  // The forward speed fraction allowed at `goal_distance_m` from the goal by the slowdown ramp
+  // (cruise_velocity_fraction beyond it).
+  double approachVelocityFraction(double goal_distance_m) const;
 
  private:
   const FollowerOptions options_;

@@ -1,6 +1,8 @@
 #include "coop_explore/navigator/path_follower.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -66,9 +68,69 @@ TEST_F(PathFollowerTest, SlowsDownAndStopsAtObstaclesNearTheGoal) {
   follower.update({2.5, 0.0, 0.0});  // the projection advances at most projection_window_m
   follower.update({4.0, 0.0, 0.0});
   const FollowerOutput out = follower.update({4.5, 0.0, 0.0});
-  EXPECT_NEAR(out.command.velocity, options_.cruise_velocity_fraction * 0.5 / options_.slowdown_distance_m, 1e-9);
+  // 0.5 m from the goal, 0.2 m of the slowdown ramp left before the tolerance.
+  const double low = options_.min_velocity_fraction, cruise = options_.cruise_velocity_fraction;
+  const double into_ramp = (0.5 - options_.goal_tolerance_m) / options_.slowdown_distance_m;
+  EXPECT_NEAR(out.command.velocity, std::sqrt(low * low + (cruise * cruise - low * low) * into_ramp), 1e-9);
+  EXPECT_LT(out.command.velocity, cruise);
   EXPECT_TRUE(out.command.stop_at_obstacles);
   EXPECT_NEAR(out.remaining_m, 0.5, 1e-9);
+}
+
+// The Pioneer 3-AT brakes at 0.3 m/s^2 (ARIA default; config/operator.yaml).
+constexpr double kPioneerDecelerationMps2 = 0.3;
+
+TEST_F(PathFollowerTest, SlowdownRampNeverAsksForMoreDecelerationThanTheRobotHas) {
+  PathFollower follower(options_);
+  const double v_max = options_.max_linear_velocity_mps;
+  const double far = options_.goal_tolerance_m + options_.slowdown_distance_m;
+  EXPECT_NEAR(follower.approachVelocityFraction(far + 0.5), options_.cruise_velocity_fraction, 1e-9);
+  EXPECT_NEAR(follower.approachVelocityFraction(options_.goal_tolerance_m), options_.min_velocity_fraction, 1e-9);
+  for (double d = far + 0.2; d > options_.goal_tolerance_m; d -= 0.01) {
+    const double v0 = v_max * follower.approachVelocityFraction(d);
+    const double v1 = v_max * follower.approachVelocityFraction(d - 0.01);
+    EXPECT_LE(v1, v0 + 1e-12) << d;
+    // Braking from v0 to v1 over 0.01 m.
+    EXPECT_LE((v0 * v0 - v1 * v1) / (2.0 * 0.01), kPioneerDecelerationMps2) << "at " << d << " m";
+  }
+}
+
+// A robot on a straight line whose speed follows the commands with the Pioneer's deceleration
+// and one control cycle of delay (the operator's), controlled at 10 Hz: where it comes to rest.
+struct BrakingRobot {
+  double x = 0.0, v_mps = 0.75, commanded_mps = 0.75;
+  void step(double command_mps, double dt_s) {
+    for (int i = 0; i < 10; ++i) {
+      const double dv = std::clamp(commanded_mps - v_mps, -kPioneerDecelerationMps2 * dt_s / 10,
+                                   kPioneerDecelerationMps2 * dt_s / 10);
+      v_mps += dv;
+      x += v_mps * dt_s / 10;
+    }
+    commanded_mps = command_mps;
+  }
+};
+
+TEST_F(PathFollowerTest, RobotAtCruiseSpeedComesToRestWhereTheGoalIsReached) {
+  // With a goal heading: the robot turns in place once within the tolerance; whatever it still
+  // coasts then moves it off the goal.
+  PathFollower follower(options_);
+  follower.setPath(Line({0, 0}, {8, 0}), 0.0);
+  BrakingRobot robot;
+  std::optional<double> reached_at;
+  for (int cycle = 0; cycle < 400 && !reached_at; ++cycle) {
+    const FollowerOutput out = follower.update({robot.x, 0.0, 0.0});
+    if (out.reached) reached_at = robot.x;
+    robot.step(out.command.velocity * options_.max_linear_velocity_mps, 0.1);
+  }
+  ASSERT_TRUE(reached_at.has_value());
+  EXPECT_GE(8.0 - *reached_at, 0.0);
+  EXPECT_LE(8.0 - *reached_at, options_.goal_tolerance_m);
+  for (int cycle = 0; cycle < 50; ++cycle) robot.step(0.0, 0.1);
+  EXPECT_NEAR(robot.v_mps, 0.0, 1e-9);
+  // It enters the tolerance at about 0.2 m/s and coasts 0.08 m; the linear ramp of 1 m the
+  // follower had (0.56 m/s^2 asked for at its start) let it enter at 0.45 m/s and coast 0.34 m.
+  EXPECT_LT(robot.x - *reached_at, 0.1);
+  EXPECT_LT(std::abs(8.0 - robot.x), options_.goal_tolerance_m);
 }
 
 TEST_F(PathFollowerTest, ReachedWithinToleranceThenTurnsToTheGoalHeading) {
