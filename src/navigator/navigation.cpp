@@ -59,7 +59,7 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
     plan.status = PlanStatus::kInvalidGoal;
     plan.reason = "goal or robot pose is not finite";
   } else {
-    plan = planner_.plan(costmap, pose.translation(), goal.position, other_robots);
+    plan = planner_.plan(costmap, pose.translation(), goal.position, other_robots, plan_around_);
   }
   if (!plan.ok()) {
     cancel();
@@ -216,7 +216,8 @@ void Navigation::startYield(double now_s, const Pose2D& pose, const Costmap& cos
     }
     their_ways.push_back(std::move(near));
   }
-  const std::vector<uint16_t> penalty = planner_.carvedPenalty(costmap, pose.translation(), other_robots);
+  const std::vector<uint16_t> penalty =
+      planner_.carvedPenalty(costmap, pose.translation(), other_robots, plan_around_);
   WavefrontOptions wave_options;
   // Penalties at most triple a step near walls: the search reaches about yield_search_m.
   wave_options.max_cost = static_cast<uint32_t>(3.0 * options_.yield_search_m / g.resolution_m * kStraightStep);
@@ -342,7 +343,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   const bool recovery_over = recovering && now_s - *recovery_start_s_ >= options_.recovery_duration_s;
   const bool blocked = costmap_changed && pathBlockedAhead(costmap, pose, other_robots);
   if ((!recovering && (blocked || now_s - last_plan_s_ >= options_.replan_period_s)) || recovery_over) {
-    const Plan plan = planner_.plan(costmap, pose.translation(), goal_.position, other_robots);
+    const Plan plan = planner_.plan(costmap, pose.translation(), goal_.position, other_robots, plan_around_);
     last_plan_s_ = now_s;
     if (plan.ok()) {
       planned_goal_ = plan.goal;

@@ -229,16 +229,31 @@ class NavigatorNode {
     return robots;
   }
 
-  // The teammates this robot gives way to (lower ids, on the move, heard from recently) and their
-  // targets, for the navigation.
-  void SetRightOfWay(double now_s) {
-    std::vector<Eigen::Vector2d> robots, targets;
-    for (const auto& [id, state] : team_)
-      if (id < config_.robot_id && !Parked(state) && std::abs(now_s - state.stamp_s) <= options_.team_state_timeout_s) {
-        robots.push_back(state.pose.translation());
+  // What the navigation needs to know of the team: the teammates this robot gives way to (lower
+  // ids, on the move, heard from recently) with their targets, the ones that leave the start
+  // before it, and the ones its plans go around (those with right of way and those still at
+  // their starts, heard from or not: neither gets out of its way).
+  void SetTeamForNavigation(double now_s) {
+    std::vector<Eigen::Vector2d> robots, targets, plan_around;
+    constexpr double kAtStartM = 0.3;
+    const auto at_start = [&](int id, const Eigen::Vector2d& p) {
+      return id >= 0 && static_cast<size_t>(id) < config_.robot_starts.size() &&
+             (p - config_.robot_starts[static_cast<size_t>(id)]).norm() <= kAtStartM;
+    };
+    for (const auto& [id, state] : team_) {
+      if (Parked(state) || std::abs(now_s - state.stamp_s) > options_.team_state_timeout_s) continue;
+      const Eigen::Vector2d p = state.pose.translation();
+      if (id < config_.robot_id) {
+        robots.push_back(p);
         targets.push_back(state.has_target ? state.target : Eigen::Vector2d::Constant(std::nan("")));
       }
+      if (id < config_.robot_id || at_start(id, p)) plan_around.push_back(p);
+    }
+    for (int id = 0; id < static_cast<int>(config_.robot_starts.size()); ++id)
+      if (id != config_.robot_id && !team_.count(id)) plan_around.push_back(config_.robot_starts[static_cast<size_t>(id)]);
     navigation_.setRightOfWay(std::move(robots), std::move(targets));
+    navigation_.setPlanAround(std::move(plan_around));
+    navigation_.setDepartFirst(DepartFirst(now_s));
   }
 
   // Positions of the parked teammates (a parked robot keeps publishing its state).
@@ -306,6 +321,7 @@ class NavigatorNode {
       return false;
     }
     const double now = ros::Time::now().toSec();
+    SetTeamForNavigation(now);
     const Plan plan = navigation_.start(goal, costmap_builder_.costmap(), *pose, OtherRobots(now), now);
     if (!plan.ok()) {
       *reason = std::string(ToString(plan.status)) + ": " + plan.reason;
@@ -550,8 +566,7 @@ class NavigatorNode {
     if (navigation_.active()) {
       const bool changed = costmap_changed_;
       costmap_changed_ = false;
-      SetRightOfWay(now);
-      navigation_.setDepartFirst(DepartFirst(now));
+      SetTeamForNavigation(now);
       const NavigationStep step = navigation_.update(now, *pose, costmap_builder_.costmap(), changed, OtherRobots(now));
       carrot_ = step.carrot;
       if (step.path_changed) PublishPlan();

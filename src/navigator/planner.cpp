@@ -79,7 +79,8 @@ Planner::Planner(const PlannerOptions& options) : options_(options) {
 }
 
 std::vector<uint16_t> Planner::carvedPenalty(const Costmap& costmap, const Eigen::Vector2d& start,
-                                             const std::vector<Eigen::Vector2d>& other_robots) const {
+                                             const std::vector<Eigen::Vector2d>& other_robots,
+                                             const std::vector<Eigen::Vector2d>& avoided_robots) const {
   std::vector<uint16_t> penalty = costmap.penalty;
   const uint16_t value = static_cast<uint16_t>(options_.carved_penalty);
   CarveDisk(costmap.geometry, start, options_.robot_clearance_radius_m, value,
@@ -91,7 +92,7 @@ std::vector<uint16_t> Planner::carvedPenalty(const Costmap& costmap, const Eigen
   }
   if (options_.teammate_penalty > 0) {
     const uint16_t teammate = static_cast<uint16_t>(options_.teammate_penalty);
-    for (const Eigen::Vector2d& robot : other_robots) {
+    for (const Eigen::Vector2d& robot : avoided_robots) {
       if (!Finite(robot)) continue;
       ForEachCellInDisk(costmap.geometry, robot, options_.teammate_penalty_radius_m, [&](int i) {
         uint16_t& cell = penalty[static_cast<size_t>(i)];
@@ -180,7 +181,8 @@ bool Planner::searchAStar(const GridGeometry& g, const std::vector<uint16_t>& pe
 }
 
 Plan Planner::plan(const Costmap& costmap, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
-                   const std::vector<Eigen::Vector2d>& other_robots) {
+                   const std::vector<Eigen::Vector2d>& other_robots,
+                   const std::vector<Eigen::Vector2d>& avoided_robots) {
   Plan plan;
   plan.goal = goal;
   const GridGeometry& g = costmap.geometry;
@@ -196,7 +198,7 @@ Plan Planner::plan(const Costmap& costmap, const Eigen::Vector2d& start, const E
   const int goal_cell = g.worldToIndex(goal);
   if (goal_cell < 0) return fail(PlanStatus::kGoalOutsideMap, "goal " + Format(goal) + " is outside the map");
 
-  const std::vector<uint16_t> penalty = carvedPenalty(costmap, start, other_robots);
+  const std::vector<uint16_t> penalty = carvedPenalty(costmap, start, other_robots, avoided_robots);
   const bool goal_passable = penalty[static_cast<size_t>(goal_cell)] != kBlocked;
   auto finish = [&plan, &g](const std::vector<int>& cells, uint32_t cost) {
     plan.points.reserve(cells.size());

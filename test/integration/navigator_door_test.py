@@ -18,7 +18,7 @@ import navigator_test_lib as lib  # noqa: E402
 # Starts (world YAML): left (2, 2), (2, 4), (2, 6); right (12, 3), (12, 5). Each goes across.
 GOALS = [(11.0, 2.0), (11.0, 4.0), (11.0, 6.0), (3.0, 3.0), (3.0, 5.0)]
 REFUSAL_TIMEOUT_S = 10.0   # sim time
-CROSSING_TIMEOUT_S = 150.0  # sim time for all five
+CROSSING_TIMEOUT_S = 240.0  # sim time for all five (they cross one by one: 100-160 s)
 
 
 class DoorWorld(unittest.TestCase):

@@ -15,6 +15,7 @@ from nav_msgs.msg import OccupancyGrid, Odometry
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 from std_msgs.msg import Bool
+from coop_explore.msg import RobotState
 
 # 16-connected moves (one per undirected pair) and the cells each one crosses.
 _MOVES = [((1, 0), []), ((0, 1), []), ((1, 1), [(1, 0), (0, 1)]), ((1, -1), [(1, 0), (0, -1)]),
@@ -83,10 +84,16 @@ class RobotWatch:
         self.collisions = 0
         self.travelled_m = 0.0
         self.pose = None
+        self.navigator_has_pose = False
         ns = "/robot_%d/" % robot_id
         rospy.Subscriber(ns + "collision", Bool, self._on_collision, queue_size=10)
         rospy.Subscriber(ns + "base_pose_ground_truth", Odometry, self._on_pose, queue_size=50)
+        # The navigator publishes its state only once it has the robot's pose (tf map -> base).
+        rospy.Subscriber(ns + "state", RobotState, self._on_state, queue_size=1)
         self.client = actionlib.SimpleActionClient(ns + "move_base", MoveBaseAction)
+
+    def _on_state(self, _msg):
+        self.navigator_has_pose = True
 
     def _on_collision(self, msg):
         if msg.data:
@@ -101,11 +108,13 @@ class RobotWatch:
             self.pose = p
 
     def wait_ready(self, timeout_s=60.0):
-        """Waits in wall time: in lockstep the simulated clock may race ahead before the robot
-        nodes have joined."""
+        """Waits (in wall time: in lockstep the simulated clock may race ahead before the robot
+        nodes have joined) for the ground truth, the navigator's pose (its `state`) and its
+        move_base server: a goal sent before the navigator has a pose is refused."""
         end = time.time() + timeout_s
         while not rospy.is_shutdown() and time.time() < end:
-            if self.pose is not None and self.client.wait_for_server(rospy.Duration(0.2)):
+            if (self.pose is not None and self.navigator_has_pose and
+                    self.client.wait_for_server(rospy.Duration(0.2))):
                 return True
             time.sleep(0.1)
         return False

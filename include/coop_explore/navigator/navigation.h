@@ -108,6 +108,11 @@ class Navigation {
     right_of_way_targets_ = std::move(targets);
   }
   bool yielding() const { return yield_start_s_.has_value(); }
+  // The positions (map frame) of the teammates that will not get out of this robot's way (those
+  // with right of way, those still waiting to leave their starts): plans go around them where
+  // there is room (PlannerOptions::teammate_penalty). Teammates that give way to this robot are
+  // not avoided: they yield.
+  void setPlanAround(std::vector<Eigen::Vector2d> robots) { plan_around_ = std::move(robots); }
   // The positions (map frame) of the teammates that leave before this robot (DepartureOrder),
   // for the following update() calls.
   void setDepartFirst(std::vector<Eigen::Vector2d> robots) { depart_first_ = std::move(robots); }
@@ -164,6 +169,7 @@ class Navigation {
   int yields_ = 0;
   int waits_ = 0;  // progress timeouts excused by a teammate ahead
   std::vector<Eigen::Vector2d> depart_first_;
+  std::vector<Eigen::Vector2d> plan_around_;
   bool departure_pending_ = true;
   std::optional<double> departure_since_s_;  // when the departure hold began
 };

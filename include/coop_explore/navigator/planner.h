@@ -23,10 +23,11 @@ struct PlannerOptions {
   // lethal radius around it, 0.40 m).
   double team_clearance_radius_m = 0.85;
   int carved_penalty = kMaxPenalty;
-  // Passable cells this close to another robot cost at least `teammate_penalty`: paths go around
-  // teammates where there is room (a robot that plans through one has to turn next to it, which
-  // a robot packed among others cannot do), yet still pass one in a door. Default: two
-  // circumscribed radii (0.40 m) plus a margin; 300 quadruples a cell's step cost. 0: off.
+  // Passable cells this close to an avoided robot (plan()'s `avoided_robots`: those that will
+  // not get out of the way) cost at least `teammate_penalty`: paths go around them where there
+  // is room (a robot that plans through one has to turn next to it, which a robot packed among
+  // others cannot do), yet still pass one in a door. Default: two circumscribed radii (0.40 m)
+  // plus a margin; 300 quadruples a cell's step cost. 0: off.
   double teammate_penalty_radius_m = 1.0;
   int teammate_penalty = 300;
   // A goal that is blocked, unknown or unreachable moves to the nearest (Euclidean) reachable cell
@@ -72,14 +73,17 @@ class Planner {
  public:
   explicit Planner(const PlannerOptions& options);
 
-  // `other_robots`: positions of other robots in the map frame (may be empty).
+  // `other_robots`: positions of other robots in the map frame (may be empty), carved out;
+  // `avoided_robots`: those of them the path goes around where there is room.
   Plan plan(const Costmap& costmap, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
-            const std::vector<Eigen::Vector2d>& other_robots = {});
+            const std::vector<Eigen::Vector2d>& other_robots = {},
+            const std::vector<Eigen::Vector2d>& avoided_robots = {});
 
-  // The penalty the planner searches: the costmap's with the robot carvings and the teammates'
-  // penalties applied.
+  // The penalty the planner searches: the costmap's with the robot carvings and the avoided
+  // robots' penalties applied.
   std::vector<uint16_t> carvedPenalty(const Costmap& costmap, const Eigen::Vector2d& start,
-                                      const std::vector<Eigen::Vector2d>& other_robots) const;
+                                      const std::vector<Eigen::Vector2d>& other_robots,
+                                      const std::vector<Eigen::Vector2d>& avoided_robots = {}) const;
 
   const PlannerOptions& options() const { return options_; }
 

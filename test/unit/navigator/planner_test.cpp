@@ -210,14 +210,18 @@ TEST(Planner, GoesAroundATeammateWhereThereIsRoom) {
   const Costmap costmap = BuildCostmap(Room(8.0, 6.0, 0.05), CostmapOptions{});
   const Eigen::Vector2d start(1.5, 3.0), goal(6.5, 3.0), teammate(4.0, 3.0);
   PlannerOptions options;
-  const Plan plan = Planner(options).plan(costmap, start, goal, {teammate});
+  const Plan plan = Planner(options).plan(costmap, start, goal, {teammate}, {teammate});
   ASSERT_TRUE(plan.ok()) << plan.reason;
   EXPECT_GE(ClosestApproach(plan, teammate), options.teammate_penalty_radius_m - 0.05);
+  // Not avoided (a teammate that gives way): straight through it.
+  const Plan through = Planner(options).plan(costmap, start, goal, {teammate});
+  ASSERT_TRUE(through.ok()) << through.reason;
+  EXPECT_LT(ClosestApproach(through, teammate), 0.1);
   // Around a disk of radius r: at most the straight length + (pi - 2) r, plus grid slack.
   EXPECT_LE(plan.length_m, 5.0 + (M_PI - 2.0) * options.teammate_penalty_radius_m + 0.5);
   // Off: straight through the teammate (the operator's laser would have to avoid it).
   options.teammate_penalty = 0;
-  const Plan blind = Planner(options).plan(costmap, start, goal, {teammate});
+  const Plan blind = Planner(options).plan(costmap, start, goal, {teammate}, {teammate});
   ASSERT_TRUE(blind.ok()) << blind.reason;
   EXPECT_LT(ClosestApproach(blind, teammate), 0.1);
 }
@@ -227,7 +231,7 @@ TEST(Planner, ATeammateInTheOnlyDoorRaisesThePathCostButDoesNotBlockIt) {
   const Costmap costmap = BuildCostmap(TwoRooms(0.05, 1.2, 3.0), CostmapOptions{});
   Planner planner(PlannerOptions{});
   const Plan free_door = planner.plan(costmap, {2.0, 3.0}, {8.0, 3.0});
-  const Plan occupied_door = planner.plan(costmap, {2.0, 3.0}, {8.0, 3.0}, {{5.0, 3.0}});
+  const Plan occupied_door = planner.plan(costmap, {2.0, 3.0}, {8.0, 3.0}, {{5.0, 3.0}}, {{5.0, 3.0}});
   ASSERT_TRUE(free_door.ok() && occupied_door.ok()) << occupied_door.reason;
   EXPECT_GT(occupied_door.cost, free_door.cost);
   EXPECT_LE(occupied_door.length_m, free_door.length_m + 0.3);
