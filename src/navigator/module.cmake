@@ -30,12 +30,8 @@ coop_add_bench(planner SOURCES test/bench/planner_bench.cpp LIBS coop_navigator)
 
 # rostests with the simulator and the operator (ground truth stands in for the mapper).
 if("sim" IN_LIST COOP_MODULES AND "operator" IN_LIST COOP_MODULES AND TARGET navigator)
-  # navigator_hospital.test reaches all 10 goals (paths 1.08-1.20 x optimal, 0 collisions) by hand,
-  # but in two clean-clone CI runs one goal ended 0.39 / 0.45 m from the goal on ground truth
-  # (navigator tolerance 0.3 m on its own pose, fed by the Python fake localization at speed 8;
-  # in lockstep the run takes 300 s). Not registered until the stop error is understood; run by
-  # hand: rostest coop_explore navigator_hospital.test
-  # coop_add_rostest(test/integration/navigator_hospital.test DEPENDENCIES navigator)
+  # One robot, 10 goals through hospital's doors, in lockstep (about 100 s of wall time).
+  coop_add_rostest(test/integration/navigator_hospital.test DEPENDENCIES navigator)
   # The 5 robots through one door get across with the right-of-way rule, but not yet reliably
   # within the time bound on a loaded machine (issue 4's note). Not registered until they do; run by
   # hand: rostest coop_explore navigator_door.test

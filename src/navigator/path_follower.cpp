@@ -89,23 +89,28 @@ FollowerOutput PathFollower::update(const Pose2D& pose, bool narrow) {
   const bool at_goal = goal_distance <= options_.goal_tolerance_m &&
                        out.remaining_m <= options_.goal_tolerance_m + options_.lookahead_m;
   if (at_goal || turning_to_yaw_) {
-    turning_to_yaw_ = true;  // once there, stay there: only the heading is left
+    turning_to_yaw_ = true;  // there: only the heading is left, turned in place
     out.carrot = goal;
     if (!goal_yaw_rad_) {
       out.reached = true;
       return out;
     }
     const double error = NormalizeAngle(*goal_yaw_rad_ - pose.theta);
-    if (std::abs(error) <= options_.yaw_tolerance_rad) {
+    if (std::abs(error) > options_.yaw_tolerance_rad) {
+      // Turn in place at least fast enough to finish (a minimum turn fraction avoids crawling).
+      double turn = turn_towards(error);
+      if (std::abs(turn) < 0.2) turn = std::copysign(0.2, error);
+      out.command.turn = turn;
+      out.command.stop_at_obstacles = true;
+      return out;
+    }
+    // Reached: position and heading at once. A robot that entered the tolerance moving, sideways,
+    // may have coasted out of it while it turned: it drives back in and turns again.
+    if (goal_distance <= options_.goal_tolerance_m) {
       out.reached = true;
       return out;
     }
-    // Turn in place at least fast enough to finish (a minimum turn fraction avoids crawling).
-    double turn = turn_towards(error);
-    if (std::abs(turn) < 0.2) turn = std::copysign(0.2, error);
-    out.command.turn = turn;
-    out.command.stop_at_obstacles = true;
-    return out;
+    turning_to_yaw_ = false;
   }
 
   // The carrot: lookahead_m further along the path (the goal at the end).

@@ -150,6 +150,40 @@ TEST_F(PathFollowerTest, ReachedWithinToleranceThenTurnsToTheGoalHeading) {
   EXPECT_TRUE(follower.update({5.0 - 0.5 * options_.goal_tolerance_m, 0.0, 2.0}).reached);
 }
 
+TEST_F(PathFollowerTest, GoalWithHeadingIsReachedOnlyWithPositionAndHeadingAtOnce) {
+  PathFollower follower(options_);
+  follower.setPath(Line({0, 0}, {5, 0}), M_PI / 2);
+  follower.update({2.5, 0.0, 0.0});
+  const double tol = options_.goal_tolerance_m;
+  // Entered the tolerance driving along +x: turns in place towards +y.
+  FollowerOutput out = follower.update({5.0 - 0.9 * tol, 0.0, 0.0});
+  EXPECT_FALSE(out.reached);
+  EXPECT_EQ(out.command.velocity, 0.0);
+  EXPECT_GT(out.command.turn, 0.0);
+  // Still turning after coasting out of the tolerance: keeps turning.
+  out = follower.update({5.0 + 1.1 * tol, 0.0, 0.5});
+  EXPECT_FALSE(out.reached);
+  EXPECT_EQ(out.command.velocity, 0.0);
+  EXPECT_GT(out.command.turn, 0.0);
+  // Heading reached outside the tolerance: not reached, it heads back to the goal (facing +y,
+  // the goal on its left).
+  out = follower.update({5.0 + 1.1 * tol, 0.0, M_PI / 2});
+  EXPECT_FALSE(out.reached);
+  EXPECT_EQ(out.command.velocity, 0.0);
+  EXPECT_GT(out.command.turn, 0.0);
+  EXPECT_NEAR(out.carrot.x(), 5.0, 1e-9);
+  // Facing the goal: drives to it, slowly.
+  out = follower.update({5.0 + 1.1 * tol, 0.0, M_PI});
+  EXPECT_FALSE(out.reached);
+  EXPECT_GT(out.command.velocity, 0.0);
+  EXPECT_NEAR(out.command.velocity, follower.approachVelocityFraction(1.1 * tol), 1e-9);
+  // Back in the tolerance, then at the heading: reached.
+  out = follower.update({5.0 + 0.5 * tol, 0.0, M_PI});
+  EXPECT_FALSE(out.reached);
+  EXPECT_LT(out.command.turn, 0.0);  // pi -> pi/2: right
+  EXPECT_TRUE(follower.update({5.0 + 0.5 * tol, 0.0, M_PI / 2}).reached);
+}
+
 TEST_F(PathFollowerTest, ProjectionDoesNotShortcutToALaterPartOfAUTurn) {
   // Out along y = 0, back along y = 0.3: the robot at the start is closest to the path's end.
   std::vector<Eigen::Vector2d> path = Line({0, 0}, {4, 0});
