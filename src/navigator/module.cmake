@@ -32,8 +32,8 @@ coop_add_bench(planner SOURCES test/bench/planner_bench.cpp LIBS coop_navigator)
 if("sim" IN_LIST COOP_MODULES AND "operator" IN_LIST COOP_MODULES AND TARGET navigator)
   # One robot, 10 goals through hospital's doors, in lockstep (about 100 s of wall time).
   coop_add_rostest(test/integration/navigator_hospital.test DEPENDENCIES navigator)
-  # The 5 robots through one door get across with the right-of-way rule, but not yet reliably
-  # within the time bound on a loaded machine (issue 4's note). Not registered until they do; run by
-  # hand: rostest coop_explore navigator_door.test
-  # coop_add_rostest(test/integration/navigator_door.test DEPENDENCIES navigator)
+  # 5 robots through one door in opposite directions (lockstep, 2-4 min of wall time): all across
+  # within 240 s sim without a contact in 5 of 5 runs since refuges keep off the way of the robot
+  # with right of way and plans avoid only teammates that do not give way (issue 4's note).
+  coop_add_rostest(test/integration/navigator_door.test DEPENDENCIES navigator)
 endif()
