@@ -30,7 +30,8 @@ coop_add_bench(planner SOURCES test/bench/planner_bench.cpp LIBS coop_navigator)
 
 # rostests with the simulator and the operator (ground truth stands in for the mapper).
 if("sim" IN_LIST COOP_MODULES AND "operator" IN_LIST COOP_MODULES AND TARGET navigator)
-  # One robot, 10 goals through hospital's doors, in lockstep (about 100 s of wall time).
+  # One robot, 10 goals through hospital's doors (lockstep at up to 8 x, 100-170 s of wall time): at
+  # rest within goal_tolerance_m + the measured localization error, 8 of 8 runs.
   coop_add_rostest(test/integration/navigator_hospital.test DEPENDENCIES navigator)
   # 5 robots through one door in opposite directions (lockstep, 2-4 min of wall time): all across
   # within 240 s sim without a contact in 5 of 5 runs since refuges keep off the way of the robot
