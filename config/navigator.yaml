@@ -59,8 +59,8 @@ cruise_velocity_fraction: 1.0  # cruise speed, fraction of max_linear_velocity_m
 lookahead_m: 0.8               # the carrot lies this far ahead along the path
 turn_gain_per_s: 2.0           # angular velocity per radian of heading error to the carrot
 turn_in_place_angle_rad: 0.6   # larger heading errors are turned in place
-slowdown_distance_m: 1.0       # forward speed ramps down within this distance of the goal ...
-min_velocity_fraction: 0.15    # ... but not below this fraction
+slowdown_distance_m: 1.0       # forward speed ramps down at constant deceleration over this distance before the goal tolerance ...
+min_velocity_fraction: 0.15    # ... to this fraction at the tolerance ((1 - 0.15^2) x 0.75^2 / (2 x 1.0) = 0.275 m/s^2, within the Pioneer's 0.3)
 goal_tolerance_m: 0.3          # goal reached within this distance ...
 yaw_tolerance_rad: 0.2         # ... and (if the goal has a heading) this heading error
 final_approach_distance_m: 0.8 # within this of the goal the operator stops at obstacles instead of avoiding them

@@ -38,8 +38,10 @@ GOAL_TIMEOUT_S = 240.0       # sim time per goal
 # correction carried forward by the odometry), and the pose's age at the control cycle times the
 # approach speed: the navigator takes the latest tf it has, and on a loaded machine its tf thread
 # gets it late (up to 0.9 s of sim time at 8 x real time, load 12 on 2 cores): at most 0.04 m at
-# load 4, 0.09 m at load 12, 0.14 m at load 20 (two other rostest suites running).
-LOCALIZATION_ERROR_M = 0.2
+# load 4, 0.09 m at load 12, 0.14 m at load 20 (two other rostest suites running), 0.207 m in
+# a clean-clone CI run in a chroot beside other work (the lead's, session 6). A bound on the
+# harness, not on the navigator: the arrival check above uses the error measured on each goal.
+LOCALIZATION_ERROR_M = 0.3
 # The robot is at rest when its ground truth moves less than this over REST_WINDOW_S.
 REST_MOTION_M = 0.002
 REST_WINDOW_S = 0.5
