@@ -214,28 +214,20 @@ class NavigatorNode {
     return TeammatePositions(now_s, [](int, const TeamMemberState& s) { return !Parked(s); });
   }
 
-  // The teammates that leave the start before this robot (DepartureOrder of the starts), on the
-  // move; one not heard from yet is at its start pose (at start-up the states arrive after the
-  // first goals).
-  std::vector<Eigen::Vector2d> DepartFirst(double now_s) const {
+  // What the navigation needs to know of the team, in one pass over the teammates heard from
+  // recently and on the move, where one not heard from yet counts at its start pose (at start-up
+  // the states arrive after the first goals): the ones this robot gives way to (lower ids) with
+  // their targets; the ones that leave the start before it (DepartureOrder of the starts); the
+  // ones its plans go around (right of way, or still at their starts: neither gets out of its way).
+  void SetTeamForNavigation(double now_s) {
+    std::vector<Eigen::Vector2d> robots, targets, plan_around, depart_first;
+    constexpr double kAtStartM = 0.3;
     const std::vector<int>& rank = config_.departure_rank;
     const size_t self = static_cast<size_t>(config_.robot_id);
-    if (self >= rank.size()) return {};
-    const auto first = [&](int id) { return id >= 0 && static_cast<size_t>(id) < rank.size() && rank[static_cast<size_t>(id)] < rank[self]; };
-    std::vector<Eigen::Vector2d> robots =
-        TeammatePositions(now_s, [&](int id, const TeamMemberState& s) { return !Parked(s) && first(id); });
-    for (int id = 0; id < static_cast<int>(rank.size()); ++id)
-      if (first(id) && !team_.count(id)) robots.push_back(config_.robot_starts[static_cast<size_t>(id)]);
-    return robots;
-  }
-
-  // What the navigation needs to know of the team: the teammates this robot gives way to (lower
-  // ids, on the move, heard from recently) with their targets, the ones that leave the start
-  // before it, and the ones its plans go around (those with right of way and those still at
-  // their starts, heard from or not: neither gets out of its way).
-  void SetTeamForNavigation(double now_s) {
-    std::vector<Eigen::Vector2d> robots, targets, plan_around;
-    constexpr double kAtStartM = 0.3;
+    const auto leaves_first = [&](int id) {
+      return self < rank.size() && id >= 0 && static_cast<size_t>(id) < rank.size() &&
+             rank[static_cast<size_t>(id)] < rank[self];
+    };
     const auto at_start = [&](int id, const Eigen::Vector2d& p) {
       return id >= 0 && static_cast<size_t>(id) < config_.robot_starts.size() &&
              (p - config_.robot_starts[static_cast<size_t>(id)]).norm() <= kAtStartM;
@@ -248,12 +240,17 @@ class NavigatorNode {
         targets.push_back(state.has_target ? state.target : Eigen::Vector2d::Constant(std::nan("")));
       }
       if (id < config_.robot_id || at_start(id, p)) plan_around.push_back(p);
+      if (leaves_first(id)) depart_first.push_back(p);
     }
-    for (int id = 0; id < static_cast<int>(config_.robot_starts.size()); ++id)
-      if (id != config_.robot_id && !team_.count(id)) plan_around.push_back(config_.robot_starts[static_cast<size_t>(id)]);
+    for (int id = 0; id < static_cast<int>(config_.robot_starts.size()); ++id) {
+      if (id == config_.robot_id || team_.count(id)) continue;
+      const Eigen::Vector2d& start = config_.robot_starts[static_cast<size_t>(id)];
+      plan_around.push_back(start);
+      if (leaves_first(id)) depart_first.push_back(start);
+    }
     navigation_.setRightOfWay(std::move(robots), std::move(targets));
     navigation_.setPlanAround(std::move(plan_around));
-    navigation_.setDepartFirst(DepartFirst(now_s));
+    navigation_.setDepartFirst(std::move(depart_first));
   }
 
   // Positions of the parked teammates (a parked robot keeps publishing its state).
