@@ -8,7 +8,7 @@ control_rate_hz: 10.0          # control cycle: pose, navigation update, cmd to 
 state_rate_hz: 4.0             # RobotState publication rate (Hz)
 exploration_period_s: 0.5      # exploration loop update period (the loop decides when to re-run the strategy)
 team_state_timeout_s: 5.0      # other robots heard from within this are carved out of the costmap when planning
-teammate_body_radius_m: 0.45   # occupied map cells this close to a start pose, a teammate's fresh position or the own one are a robot's body: cleared (0: off); a parked (FINISHED / FAILED) teammate's disk is marked occupied instead; frontier cells this close to any robot are no exploration target
+teammate_body_radius_m: 0.45   # occupied map cells this close to a start pose, a teammate's fresh position or the own one are a robot's body: cleared (0: off); a parked (FINISHED / FAILED) teammate's disk is marked occupied instead; frontier cells this close to any robot are no exploration target (the robot turns on the spot to face its own ones when it would wait or finish)
 pose_timeout_s: 1.0            # a map -> base_link transform older than this stops the robot
 map_frame: map                 # the team's map frame
 base_frame: ""                 # empty: robot_<robot_id>/base_link

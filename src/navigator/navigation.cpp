@@ -67,6 +67,8 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
   }
   goal_ = goal;
   planned_goal_ = plan.goal;
+  turn_on_the_spot_ = goal.yaw_rad.has_value() &&
+                      (plan.goal - pose.translation()).norm() <= options_.follower.goal_tolerance_m;
   follower_.setPath(plan.points, goal.yaw_rad);
   followed_segment_ = 0;
   active_ = true;
@@ -303,7 +305,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   if (!active_) return step;
   if (!pose.isFinite()) return abort("robot pose is not finite");
 
-  if (departure_pending_) {
+  if (departure_pending_ && !turn_on_the_spot_) {  // turning on the spot is not leaving
     if (!departure_since_s_) departure_since_s_ = now_s;
     if (now_s - *departure_since_s_ < options_.departure_max_wait_s &&
         AnyWithin(depart_first_, pose.translation(), options_.departure_clearance_m)) {

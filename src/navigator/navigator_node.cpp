@@ -513,6 +513,8 @@ class NavigatorNode {
         if (step.kind == ExplorationStep::Kind::kKeepTarget && same) break;
         NavigationGoal goal;
         goal.position = step.target;
+        goal.yaw_rad = step.heading_rad;  // a look: turn on the spot
+        if (step.heading_rad) ROS_INFO("navigator: %s", step.reason.c_str());
         exploration_target_ = step.target;
         std::string reason;
         if (!StartGoal(goal, &reason)) {

@@ -117,7 +117,8 @@ class Navigation {
   // for the following update() calls.
   void setDepartFirst(std::vector<Eigen::Vector2d> robots) { depart_first_ = std::move(robots); }
   // The next goal's departure waits for those teammates to move off (see departure_clearance_m);
-  // the state after construction.
+  // the state after construction. A goal that only turns the robot on the spot is not held and
+  // leaves the hold for the next one.
   void holdDeparture() {
     departure_pending_ = true;
     departure_since_s_.reset();
@@ -171,6 +172,7 @@ class Navigation {
   std::vector<Eigen::Vector2d> depart_first_;
   std::vector<Eigen::Vector2d> plan_around_;
   bool departure_pending_ = true;
+  bool turn_on_the_spot_ = false;  // the goal is within goal tolerance of where it started
   std::optional<double> departure_since_s_;  // when the departure hold began
 };
 

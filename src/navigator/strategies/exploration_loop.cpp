@@ -10,6 +10,9 @@ namespace coop_explore {
 namespace {
 
 constexpr double kForever = std::numeric_limits<double>::infinity();
+// A look faces the unseen cells once the heading is this close to their direction: a laser's
+// field of view is far wider, and the follower's own yaw tolerance is tighter.
+constexpr double kLookToleranceRad = 0.5;
 
 std::string Format(double value) {
   char buffer[32];
@@ -92,6 +95,8 @@ void ExplorationLoop::reset() {
   unreachable_since_s_.reset();
   final_step_.reset();
   last_step_ = ExplorationStep();
+  look_.reset();
+  looked_from_.clear();
 }
 
 std::vector<BlacklistedPoint> ExplorationLoop::blacklist(double now_s) const {
@@ -119,6 +124,13 @@ void ExplorationLoop::addFailure(const Eigen::Vector2d& point, double now_s) {
 
 void ExplorationLoop::reportTargetFailed(const Eigen::Vector2d& target, double now_s) {
   if (!target.allFinite()) return;
+  if (look_ && (look_->position - target).norm() <= options_.blacklist_radius_m) {
+    // The turn could not be made: the look is over, the place is not blacklisted for it.
+    looked_from_.push_back(look_->position);
+    look_.reset();
+    decide_now_ = true;
+    return;
+  }
   addFailure(target, now_s);
   if (target_ && (*target_ - target).norm() <= options_.blacklist_radius_m) target_.reset();
   near_target_since_s_.reset();
@@ -131,6 +143,19 @@ ExplorationStep ExplorationLoop::update(double now_s, const Pose2D& pose, const 
     ExplorationStep step = *final_step_;
     step.decided = false;
     return step;
+  }
+  if (look_) {
+    // Held until the robot has faced the cells for a recheck period (the map then shows what
+    // the laser saw) or the look timed out; no decision meanwhile.
+    const bool facing = std::abs(NormalizeAngle(pose.theta - look_->heading_rad)) <= kLookToleranceRad;
+    if (!facing) look_->facing_since_s.reset();
+    else if (!look_->facing_since_s) look_->facing_since_s = now_s;
+    const bool seen = look_->facing_since_s && now_s - *look_->facing_since_s >= options_.recheck_period_s;
+    if (!seen && now_s - look_->since_s < options_.target_reached_timeout_s + options_.recheck_period_s)
+      return lookStep();
+    looked_from_.push_back(look_->position);
+    look_.reset();
+    decide_now_ = true;
   }
   // A target the robot sits at while it stays chosen cannot be explored from here.
   if (target_ && (pose.translation() - *target_).norm() < options_.target_reached_m) {
@@ -184,13 +209,23 @@ ExplorationStep ExplorationLoop::decideNow(double now_s, const Pose2D& pose,
   StrategyDecision decision = strategy_->decide(input);
   last_decision_s_ = now_s;
   decide_now_ = false;
+  using Kind = StrategyDecision::Kind;
+  if ((decision.kind == Kind::kWait || decision.kind == Kind::kFinished) && input.robot_cell >= 0 &&
+      startLook(now_s, pose, costmap)) {
+    target_.reset();
+    ExplorationStep step = lookStep();
+    step.kind = ExplorationStep::Kind::kNewTarget;
+    step.decided = true;
+    step.frontier_count = static_cast<int>(input.frontiers.size());
+    step.frontiers = input.frontiers;
+    return step;
+  }
 
   ExplorationStep step;
   step.decided = true;
   step.reason = decision.reason;
   step.frontier_count = static_cast<int>(input.frontiers.size());
   step.frontiers = decision.frontiers.empty() ? input.frontiers : std::move(decision.frontiers);
-  using Kind = StrategyDecision::Kind;
   if (decision.kind != Kind::kFailed) failing_since_s_.reset();
   if (decision.kind != Kind::kFinished) unreachable_since_s_.reset();
   switch (decision.kind) {
@@ -251,6 +286,49 @@ ExplorationStep ExplorationLoop::decideNow(double now_s, const Pose2D& pose,
       }
       break;
   }
+  return step;
+}
+
+bool ExplorationLoop::startLook(double now_s, const Pose2D& pose, const Costmap& costmap) {
+  const double radius = options_.robot_body_radius_m;
+  if (radius <= 0.0) return false;
+  for (const Eigen::Vector2d& p : looked_from_)
+    if ((p - pose.translation()).norm() <= radius) return false;
+  const GridGeometry& g = costmap.geometry;
+  const std::vector<uint8_t>& reachable = workspace_.reachable;
+  if (reachable.size() != static_cast<size_t>(g.size())) return false;
+  const Eigen::Vector2i centre = g.worldToCell(pose.translation());
+  const int r = static_cast<int>(std::ceil(radius / g.resolution_m));
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int cells = 0;
+  for (int cy = std::max(0, centre.y() - r); cy <= std::min(g.height - 1, centre.y() + r); ++cy)
+    for (int cx = std::max(0, centre.x() - r); cx <= std::min(g.width - 1, centre.x() + r); ++cx) {
+      const int cell = g.index(cx, cy);
+      const Eigen::Vector2d p = g.cellToWorld(cx, cy);
+      if ((p - pose.translation()).norm() > radius || !reachable[static_cast<size_t>(cell)] ||
+          !IsFrontierCell(costmap, cell, options_.input.frontier_search.map_border_is_frontier))
+        continue;
+      sum += p - pose.translation();
+      ++cells;
+    }
+  if (cells == 0) return false;
+  const double heading = sum.norm() > 1e-9 ? std::atan2(sum.y(), sum.x()) : NormalizeAngle(pose.theta + M_PI);
+  if (std::abs(NormalizeAngle(heading - pose.theta)) <= kLookToleranceRad) {
+    // Already facing them: from here no laser will see them.
+    looked_from_.push_back(pose.translation());
+    return false;
+  }
+  look_ = Look{pose.translation(), heading, now_s, std::nullopt, cells};
+  return true;
+}
+
+ExplorationStep ExplorationLoop::lookStep() const {
+  ExplorationStep step;
+  step.kind = ExplorationStep::Kind::kKeepTarget;
+  step.target = look_->position;
+  step.heading_rad = look_->heading_rad;
+  step.reason = "turning to look at " + std::to_string(look_->cells) +
+                " unseen frontier cells under its own body";
   return step;
 }
 

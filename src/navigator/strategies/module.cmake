@@ -54,17 +54,17 @@ function(_coop_register_exploration_tests)
       DEPENDENCIES ${targets})
   endforeach()
 endfunction()
-# In lockstep (speed 0) a run takes 25-60 s wall here. In CI since session 6: the robots packed at
+# In lockstep (speed 0) a run takes 20-60 s wall here. In CI since session 6: the robots packed at
 # the start used to touch (9 of 46 runs in session 4) or lock up; with leaving the start in turn
 # (navigator departure_clearance_m) and the operator's team states, 0 contacts in 57 runs across
-# the 6 strategies. multiwave_wait is left out of the default set: 2 of its 14 runs finished at
-# coverage 0.9865 / 0.9899 (< 0.99). The corner robot of the start triangle waits in the lock
-# from the start and never turns, and the frontier behind it lies within robot_body_radius_m of
-# its own body, so it counts as blacklisted (issue 5's note, bag multiwave_wait_054100). Add it
-# with -DCOOP_EXPLORATION_TEST_STRATEGIES="...;multiwave_wait"; one by hand:
+# the 6 strategies. multiwave_wait finished early in 2 of 14 runs (coverage 0.9865 / 0.9899): the
+# corner robot of the start triangle waited in the lock from the start, the frontier behind it
+# within robot_body_radius_m of its own body. Since session 7 a robot that would wait or finish
+# turns on the spot to face such cells (ExplorationStep::heading_rad): 8 of 8 runs OK, each with
+# one look at the ~30 cells behind the corner robot. One by hand:
 #   rostest coop_explore exploration.test strategy:=multiwave_wait
 option(COOP_EXPLORATION_TESTS "Register the full-system exploration rostests" ON)
-set(COOP_EXPLORATION_TEST_STRATEGIES "nearest_frontier;multiwave;minpos;local_utility;global_utility"
+set(COOP_EXPLORATION_TEST_STRATEGIES "nearest_frontier;multiwave;multiwave_wait;minpos;local_utility;global_utility"
     CACHE STRING "Strategies whose full-system exploration rostest is registered")
 set(_coop_exploration_test_strategies ${COOP_EXPLORATION_TEST_STRATEGIES})
 if(NOT COOP_EXPLORATION_TESTS)

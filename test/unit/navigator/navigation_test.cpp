@@ -299,6 +299,32 @@ TEST_F(NavigationTest, LeavesTheStartInTurn) {
   EXPECT_GT(std::abs(step.command.velocity) + std::abs(step.command.turn), 0.0) << step.reason;
 }
 
+// Turning on the spot (a look) is not leaving: it is not held, and the next goal still is.
+TEST_F(NavigationTest, ATurnOnTheSpotIsNotHeldAndKeepsTheHold) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  Navigation nav(options_);
+  Unicycle robot;
+  robot.pose = {2.0, 4.5, 0.0};
+  const Eigen::Vector2d teammate(2.0, 3.5);  // 1 m away, leaves first
+  NavigationGoal look;
+  look.position = robot.pose.translation();
+  look.yaw_rad = M_PI;
+  ASSERT_TRUE(nav.start(look, costmap, robot.pose, {}, now_).ok());
+  nav.setDepartFirst({teammate});
+  const NavigationStep turned = Drive(&nav, &robot, costmap, 20.0);
+  ASSERT_EQ(turned.status, NavigationStatus::kSucceeded) << turned.reason;
+  EXPECT_LT(std::abs(NormalizeAngle(robot.pose.theta - M_PI)), 0.3);
+  EXPECT_LT((robot.pose.translation() - look.position).norm(), options_.follower.goal_tolerance_m);
+  NavigationGoal leave;
+  leave.position = {3.5, 2.0};
+  ASSERT_TRUE(nav.start(leave, costmap, robot.pose, {}, now_).ok());
+  nav.setDepartFirst({teammate});
+  const NavigationStep held = nav.update(now_, robot.pose, costmap, false, {teammate});
+  EXPECT_NE(held.reason.find("in turn"), std::string::npos) << held.reason;
+  EXPECT_EQ(held.command.velocity, 0.0);
+  EXPECT_EQ(held.command.turn, 0.0);
+}
+
 // A teammate that leaves first but stays near holds the departure departure_max_wait_s at most.
 TEST_F(NavigationTest, TheDepartureHoldIsBounded) {
   const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});

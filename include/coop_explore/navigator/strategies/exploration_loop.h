@@ -19,8 +19,9 @@ namespace coop_explore {
 struct ExplorationLoopOptions {
   int robot_id = 0;
   // Frontier cells this close to a robot (this one, any teammate heard from recently) are under
-  // its body: no laser sees them while it stands there, so they are no target (0: off). The
-  // navigator sets it to its teammate_body_radius_m.
+  // its body: no laser sees them while it stands there, so they are no target (0: off); the
+  // robot's own ones behind it get a look (ExplorationStep::heading_rad). The navigator sets it
+  // to its teammate_body_radius_m.
   double robot_body_radius_m = 0.0;
   // Decide again when the robot is closer than this to its target.
   double goal_distance_m = 3.0;
@@ -62,6 +63,11 @@ struct ExplorationStep {
   enum class Kind { kKeepTarget, kNewTarget, kWait, kFinished, kFailed };
   Kind kind = Kind::kWait;
   Eigen::Vector2d target = Eigen::Vector2d::Zero();  // kKeepTarget / kNewTarget
+  // kKeepTarget / kNewTarget: the heading to turn to at the target. Set for a look: frontier
+  // cells under the robot's own body (see robot_body_radius_m) that no laser has seen, behind
+  // it; when the strategy has nothing else for the robot (it waits or would finish), the robot
+  // turns on the spot to face them (target = its own position), once per place.
+  std::optional<double> heading_rad;
   std::string reason;
   bool decided = false;             // whether the strategy ran in this update
   std::vector<Frontier> frontiers;  // the frontiers of the last decision (when decided)
@@ -107,7 +113,19 @@ class ExplorationLoop {
     double until_s;
     int failures;
   };
+  struct Look {
+    Eigen::Vector2d position;
+    double heading_rad;
+    double since_s;
+    std::optional<double> facing_since_s;
+    int cells;
+  };
   void addFailure(const Eigen::Vector2d& point, double now_s);
+  // Starts a look (see ExplorationStep::heading_rad) if the robot has unseen frontier cells
+  // under its own body and has not looked from here yet. Reads the reachable cells of the
+  // decision just built in workspace_.
+  bool startLook(double now_s, const Pose2D& pose, const Costmap& costmap);
+  ExplorationStep lookStep() const;
   // `bodies`: where robots stand (frontier cells under them are left out).
   ExplorationStep decideNow(double now_s, const Pose2D& pose, const Costmap& costmap,
                             const std::vector<TeamMemberState>& fresh_team,
@@ -124,6 +142,8 @@ class ExplorationLoop {
   std::optional<double> unreachable_since_s_;
   std::optional<ExplorationStep> final_step_;
   ExplorationStep last_step_;  // without frontiers
+  std::optional<Look> look_;   // the look in progress
+  std::vector<Eigen::Vector2d> looked_from_;  // where the robot has looked (once per place)
   StrategyWorkspace workspace_;  // wave buffers reused between decisions (no state)
 };
 

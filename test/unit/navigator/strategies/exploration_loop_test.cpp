@@ -266,6 +266,87 @@ TEST_F(ExplorationLoopTest, FrontierCellsUnderARobotBodyAreNoTarget) {
   EXPECT_LT(s.target.x(), 2.0);
 }
 
+// The frontier behind a robot that has not moved since its start, within its body radius: no
+// strategy may target it, and no laser has seen it. Rather than wait or finish, the robot turns
+// on the spot to face it, once per place.
+const std::vector<std::string> kBehindTheStart = {
+    "####################",  //
+    "??.................?",  //
+    "??.................?",  //
+    "??.................?",  //
+    "####################"};
+constexpr double kQuarterMetre = 0.25;
+
+TEST_F(ExplorationLoopTest, ARobotThatWouldFinishLooksBehindItselfFirst) {
+  options_.robot_body_radius_m = 0.5;
+  const Costmap c = MakeCostmap(Closed(kBehindTheStart, 19), kQuarterMetre);
+  const Pose2D start = PoseAt(c, 3, 2);  // facing +x, the frontier cells (2, 1..3) behind it
+  auto loop = Make("nearest_frontier");
+  ExplorationStep s = loop->update(0.0, start, c, {});
+  ASSERT_EQ(s.kind, Step::kNewTarget) << s.reason;
+  EXPECT_TRUE(s.target.isApprox(start.translation()));
+  ASSERT_TRUE(s.heading_rad.has_value());
+  EXPECT_NEAR(std::abs(*s.heading_rad), M_PI, 1e-9);
+  // Turning: held, no decision, for as long as it takes (within the timeout).
+  s = loop->update(1.0, start, c, {});
+  EXPECT_EQ(s.kind, Step::kKeepTarget);
+  EXPECT_FALSE(s.decided);
+  ASSERT_TRUE(s.heading_rad.has_value());
+  const Pose2D turned{start.x, start.y, 3.0};
+  EXPECT_EQ(loop->update(2.0, turned, c, {}).kind, Step::kKeepTarget);
+  // Facing them for a recheck period (3 s): the look is over; the map now shows them known.
+  EXPECT_EQ(loop->update(4.9, turned, c, {}).kind, Step::kKeepTarget);
+  const Costmap seen = MakeCostmap(Closed(Closed(kBehindTheStart, 19), 1), kQuarterMetre);
+  s = loop->update(5.0, turned, seen, {});
+  EXPECT_TRUE(s.decided);
+  EXPECT_EQ(s.kind, Step::kFinished) << s.reason;
+  EXPECT_FALSE(s.heading_rad.has_value());
+}
+
+TEST_F(ExplorationLoopTest, ALookIsMadeOncePerPlace) {
+  options_.robot_body_radius_m = 0.5;
+  const Costmap c = MakeCostmap(Closed(kBehindTheStart, 19), kQuarterMetre);
+  const Pose2D start = PoseAt(c, 3, 2);
+  // The robot never turns: the look times out (target_reached_timeout_s + recheck_period_s),
+  // and the cells, still unseen, are not looked at again from here.
+  auto loop = Make("nearest_frontier");
+  ASSERT_TRUE(loop->update(0.0, start, c, {}).heading_rad.has_value());
+  EXPECT_EQ(loop->update(12.9, start, c, {}).kind, Step::kKeepTarget);
+  EXPECT_EQ(loop->update(13.0, start, c, {}).kind, Step::kFinished);
+  // The turn cannot be made (the navigator refused or aborted it): no blacklisting, no new look.
+  auto refused = Make("nearest_frontier");
+  const ExplorationStep s = refused->update(0.0, start, c, {});
+  ASSERT_TRUE(s.heading_rad.has_value());
+  refused->reportTargetFailed(s.target, 0.5);
+  EXPECT_TRUE(refused->blacklist(0.5).empty());
+  EXPECT_EQ(refused->update(0.5, start, c, {}).kind, Step::kFinished);
+  // Already facing them: no laser sees them from here, no look.
+  const Pose2D facing{start.x, start.y, M_PI};
+  EXPECT_EQ(Make("nearest_frontier")->update(0.0, facing, c, {}).kind, Step::kFinished);
+  // Without a body radius the cells are an ordinary target.
+  options_.robot_body_radius_m = 0.0;
+  const ExplorationStep plain = Make("nearest_frontier")->update(0.0, start, c, {});
+  EXPECT_EQ(plain.kind, Step::kNewTarget);
+  EXPECT_FALSE(plain.heading_rad.has_value());
+}
+
+// The multiwave_wait early finish of the exploration rostest: the corner robot of the start
+// triangle is in the lock (every other frontier is closer to a teammate), its own frontier lies
+// behind it. It looks instead of waiting with the pocket unexplored.
+TEST_F(ExplorationLoopTest, ALockedRobotLooksAtTheFrontierBehindIt) {
+  options_.robot_body_radius_m = 0.5;
+  const Costmap c = MakeCostmap(kBehindTheStart, kQuarterMetre);
+  const Pose2D start = PoseAt(c, 3, 2);
+  const std::vector<TeamMemberState> team = {Member(1, PoseAt(c, 16, 2), 0.0)};
+  const ExplorationStep s = Make("multiwave_wait")->update(0.0, start, c, team);
+  ASSERT_EQ(s.kind, Step::kNewTarget) << s.reason;
+  ASSERT_TRUE(s.heading_rad.has_value());
+  EXPECT_NEAR(std::abs(*s.heading_rad), M_PI, 1e-9);
+  // Facing them already (nothing to look at from here), it waits as before.
+  const Pose2D facing{start.x, start.y, M_PI};
+  EXPECT_EQ(Make("multiwave_wait")->update(0.0, facing, c, team).kind, Step::kWait);
+}
+
 TEST(FilterTeamStates, DropsOwnStaleFutureInvalidAndInactiveStates) {
   const Pose2D p{1.0, 2.0, 0.0};
   std::vector<TeamMemberState> in = {
