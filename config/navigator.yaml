@@ -9,6 +9,7 @@ state_rate_hz: 4.0             # RobotState publication rate (Hz)
 exploration_period_s: 0.5      # exploration loop update period (the loop decides when to re-run the strategy)
 team_state_timeout_s: 5.0      # other robots heard from within this are carved out of the costmap when planning
 teammate_body_radius_m: 0.45   # occupied map cells this close to a start pose, a teammate's fresh position or the own one are a robot's body: cleared (0: off); a parked (FINISHED / FAILED) teammate's disk is marked occupied instead; frontier cells this close to any robot are no exploration target (the robot turns on the spot to face its own ones when it would wait or finish)
+stationary_teammate_s: 10.0    # a teammate on the move that stayed within 0.3 m of one place this long (stuck, or yielding with nowhere to go) is planned around like one with right of way (0: off)
 pose_timeout_s: 1.0            # a map -> base_link transform older than this stops the robot
 map_frame: map                 # the team's map frame
 base_frame: ""                 # empty: robot_<robot_id>/base_link
@@ -33,7 +34,7 @@ recovery_backoff_fraction: 0.3 # reverse speed of the back-off, fraction of max_
 max_recoveries: 2              # after this many recoveries without progress the goal is aborted
 recovery_half_width_m: 0.2525  # the back-off goes only over ground the map knows as free, this half width of the body (else it only turns)
 # right of way between teammates (lower robot id first), from the team's states
-yield_after_s: 3.0             # no progress this long with a teammate of right of way within yield_radius_m: yield ...
+yield_after_s: 3.0             # no progress this long with a teammate of right of way (the one that leaves the start first) within yield_radius_m on the way ahead: yield ...
 yield_radius_m: 2.0            # ... to a refuge off the own path ahead, not in a narrow passage ...
 yield_clearance_m: 1.5         # ... at least this far from those teammates ...
 yield_search_m: 4.0            # ... within this distance; wait there until they are yield_radius_m off the way ahead ...

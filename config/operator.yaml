@@ -29,7 +29,7 @@ table_resolution_m: 0.02              # lookup cell side (its half-diagonal is a
 sample_step_m: 0.01                   # sweep sampling (half of it is added to the footprint)
 safety_margin_m: 0.02                 # clearance kept to every obstacle cell
 selection_margin_m: 0.03              # extra clearance needed to switch to another arc (hysteresis)
-moving_obstacle_margin_m: 0.25        # extra clearance to moving cells (other robots, people)
+moving_obstacle_margin_m: 0.25        # extra clearance to moving cells (other robots, people; not on a teammate its state shows standing still)
 moving_obstacle_prediction_s: 1.0     # moving obstacles block where they go: cells extrapolated this far
 moving_obstacle_min_speed_mps: 0.1    # slower velocity estimates are not extrapolated
 moving_cluster_distance_m: 0.15       # consecutive scan hits this close form one surface ...

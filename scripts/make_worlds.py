@@ -127,9 +127,11 @@ def hospital(rng, size_x, size_y, res):
         w, h = rng.uniform(0.4, 1.0), rng.uniform(0.4, 0.9)
         if c.free_at(x, y, 1.4):
             c.rect(x - w / 2, y - h / 2, x + w / 2, y + h / 2, WALL)
-    x0, y = x_begin + 0.6, ya + 0.5
-    starts = [(x0, y, 0.0), (x0, y + 1.0, 0.0), (x0 + 1.0, y, 0.0), (x0 + 1.0, y + 1.0, 0.0),
-              (x0 + 2.0, y + 0.5, 0.0)]
+    # One file along the corridor's centre line, 1.2 m apart, east of the doors at its west end:
+    # a 2 x 2 block 1 m apart between those doors (sessions 1-6) left the Pioneers (0.63 x 0.51 m)
+    # 0.03 m short of turning on the spot next to each other, and the team jammed at the start.
+    x0, y = x_begin + 3.0, ya + 1.0
+    starts = [(x0 + 1.2 * k, y, 0.0) for k in range(5)]
     return c, starts, "hospital/office section: two long corridors, rooms with narrow doors"
 
 

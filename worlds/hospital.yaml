@@ -6,8 +6,8 @@ resolution: 0.05
 origin: [0.0, 0.0, 0.0]
 seed: 1
 robots:
-  - {name: robot_0, start: [1.600, 5.000, 0.0000]}
-  - {name: robot_1, start: [1.600, 6.000, 0.0000]}
-  - {name: robot_2, start: [2.600, 5.000, 0.0000]}
-  - {name: robot_3, start: [2.600, 6.000, 0.0000]}
-  - {name: robot_4, start: [3.600, 5.500, 0.0000]}
+  - {name: robot_0, start: [4.000, 5.500, 0.0000]}
+  - {name: robot_1, start: [5.200, 5.500, 0.0000]}
+  - {name: robot_2, start: [6.400, 5.500, 0.0000]}
+  - {name: robot_3, start: [7.600, 5.500, 0.0000]}
+  - {name: robot_4, start: [8.800, 5.500, 0.0000]}

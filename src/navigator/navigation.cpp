@@ -142,6 +142,24 @@ bool Navigation::rightOfWayWithin(const Eigen::Vector2d& position, double radius
   return AnyWithin(right_of_way_, position, radius);
 }
 
+void StillnessTracker::update(int id, const Eigen::Vector2d& position, double stamp_s) {
+  if (!position.allFinite() || !std::isfinite(stamp_s)) return;
+  auto it = anchors_.find(id);
+  if (it == anchors_.end()) {
+    anchors_[id] = Anchor{position, stamp_s, stamp_s};
+    return;
+  }
+  Anchor& a = it->second;
+  if (stamp_s < a.last_s) return;
+  a.last_s = stamp_s;
+  if ((position - a.position).norm() > radius_m_) a = Anchor{position, stamp_s, stamp_s};
+}
+
+double StillnessTracker::stillFor(int id, double now_s) const {
+  auto it = anchors_.find(id);
+  return it == anchors_.end() ? 0.0 : std::max(0.0, now_s - it->second.since_s);
+}
+
 std::vector<int> DepartureOrder(const std::vector<Eigen::Vector2d>& starts, double radius_m) {
   const size_t n = starts.size();
   // In micrometres: equal spacings give equal crowding, whatever the rounding of the sums.
@@ -165,19 +183,33 @@ std::vector<int> DepartureOrder(const std::vector<Eigen::Vector2d>& starts, doub
 bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhead(pose, right_of_way_); }
 
 bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) const {
-  // The direction of the path about 1 m ahead: teammates behind follow the same way, no need to
-  // give way to them.
+  // The way ahead, yield_radius_m of it (the heading where there is no path). A teammate counts
+  // where its body is on that way (within team_clearance_radius_m, the reach of another robot's
+  // footprint): teammates behind follow the same way, and one beside the way (at a door the
+  // robot is about to take, a teammate waiting next to it) is not in its way.
   const std::vector<Eigen::Vector2d>& path = follower_.path();
-  Eigen::Vector2d direction = Eigen::Vector2d::Zero();
-  for (size_t i = followed_segment_; i < path.size(); ++i) {
-    direction = path[i] - pose.translation();
-    if (direction.norm() >= 1.0) break;
+  std::vector<Eigen::Vector2d> ahead = {pose.translation()};
+  double travelled = 0.0;
+  for (size_t i = followed_segment_; i < path.size() && travelled < options_.yield_radius_m; ++i) {
+    travelled += (path[i] - ahead.back()).norm();
+    ahead.push_back(path[i]);
   }
+  if (travelled < 1e-6)
+    ahead.push_back(pose.translation() +
+                    options_.yield_radius_m * Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta)));
+  Eigen::Vector2d direction = ahead.back() - pose.translation();
+  for (const Eigen::Vector2d& p : ahead)
+    if ((p - pose.translation()).norm() >= 0.5) {
+      direction = p - pose.translation();
+      break;
+    }
   if (direction.norm() < 1e-6) direction = Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta));
   const double r2 = options_.yield_radius_m * options_.yield_radius_m;
   for (const Eigen::Vector2d& robot : robots) {
     const Eigen::Vector2d to = robot - pose.translation();
-    if (to.squaredNorm() <= r2 && to.dot(direction) > 0.0) return true;
+    if (to.squaredNorm() <= r2 && to.dot(direction) > 0.0 &&
+        DistanceToPolyline(ahead, robot) <= options_.planner.team_clearance_radius_m)
+      return true;
   }
   return false;
 }

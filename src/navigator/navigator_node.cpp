@@ -195,6 +195,7 @@ class NavigatorNode {
     }
     auto it = team_.find(state->robot_id);
     if (it == team_.end() || it->second.stamp_s <= state->stamp_s) team_[state->robot_id] = *state;
+    stillness_.update(state->robot_id, state->pose.translation(), state->stamp_s);
   }
 
   std::vector<TeamMemberState> TeamList() const {
@@ -216,17 +217,23 @@ class NavigatorNode {
 
   // What the navigation needs to know of the team, in one pass over the teammates heard from
   // recently and on the move, where one not heard from yet counts at its start pose (at start-up
-  // the states arrive after the first goals): the ones this robot gives way to (lower ids) with
-  // their targets; the ones that leave the start before it (DepartureOrder of the starts); the
-  // ones its plans go around (right of way, or still at their starts: neither gets out of its way).
+  // the states arrive after the first goals): the ones that go before it, i.e. leave the start
+  // before it (DepartureOrder of the starts; without starts, the lower ids) and have right of
+  // way, with their targets; the ones its plans go around (right of way, still at their starts,
+  // or standing still for stationary_teammate_s: none of them gets out of its way).
+  //
+  // One order for leaving and for right of way: with right of way by id, robot 0 packed at the
+  // back of the start group (the hospital's 2 x 2 + 1 block in a 2 m corridor) had the others,
+  // ahead of it and holding for each other, yield to it with nowhere to go.
   void SetTeamForNavigation(double now_s) {
     std::vector<Eigen::Vector2d> robots, targets, plan_around, depart_first;
     constexpr double kAtStartM = 0.3;
     const std::vector<int>& rank = config_.departure_rank;
     const size_t self = static_cast<size_t>(config_.robot_id);
-    const auto leaves_first = [&](int id) {
-      return self < rank.size() && id >= 0 && static_cast<size_t>(id) < rank.size() &&
-             rank[static_cast<size_t>(id)] < rank[self];
+    const auto goes_first = [&](int id) {
+      if (self < rank.size() && id >= 0 && static_cast<size_t>(id) < rank.size())
+        return rank[static_cast<size_t>(id)] < rank[self];
+      return id < config_.robot_id;
     };
     const auto at_start = [&](int id, const Eigen::Vector2d& p) {
       return id >= 0 && static_cast<size_t>(id) < config_.robot_starts.size() &&
@@ -235,18 +242,20 @@ class NavigatorNode {
     for (const auto& [id, state] : team_) {
       if (Parked(state) || std::abs(now_s - state.stamp_s) > options_.team_state_timeout_s) continue;
       const Eigen::Vector2d p = state.pose.translation();
-      if (id < config_.robot_id) {
+      if (goes_first(id)) {
         robots.push_back(p);
         targets.push_back(state.has_target ? state.target : Eigen::Vector2d::Constant(std::nan("")));
       }
-      if (id < config_.robot_id || at_start(id, p)) plan_around.push_back(p);
-      if (leaves_first(id)) depart_first.push_back(p);
+      const bool stationary = options_.stationary_teammate_s > 0.0 &&
+                              stillness_.stillFor(id, now_s) >= options_.stationary_teammate_s;
+      if (goes_first(id) || at_start(id, p) || stationary) plan_around.push_back(p);
+      if (goes_first(id)) depart_first.push_back(p);
     }
     for (int id = 0; id < static_cast<int>(config_.robot_starts.size()); ++id) {
       if (id == config_.robot_id || team_.count(id)) continue;
       const Eigen::Vector2d& start = config_.robot_starts[static_cast<size_t>(id)];
       plan_around.push_back(start);
-      if (leaves_first(id)) depart_first.push_back(start);
+      if (goes_first(id)) depart_first.push_back(start);
     }
     navigation_.setRightOfWay(std::move(robots), std::move(targets));
     navigation_.setPlanAround(std::move(plan_around));
@@ -702,6 +711,7 @@ class NavigatorNode {
   std::optional<ClockTimer> control_timer_, state_timer_;
 
   std::map<int, TeamMemberState> team_;
+  StillnessTracker stillness_;  // how long each teammate has stood still (stationary_teammate_s)
   Mode mode_ = Mode::kIdle;
   GoalSource goal_source_ = GoalSource::kNone;
   bool paused_ = false;

@@ -12,6 +12,8 @@ std::vector<std::string> NavigatorOptions::Validate() const {
   if (!(team_state_timeout_s > 0.0)) p.push_back("team_state_timeout_s must be > 0");
   if (!(teammate_body_radius_m >= 0.0 && teammate_body_radius_m <= 2.0))
     p.push_back("teammate_body_radius_m must be in [0, 2]");
+  if (!(stationary_teammate_s >= 0.0) || !std::isfinite(stationary_teammate_s))
+    p.push_back("stationary_teammate_s must be >= 0");
   if (!(pose_timeout_s > 0.0)) p.push_back("pose_timeout_s must be > 0");
   if (map_frame.empty() || map_frame[0] == '/') p.push_back("map_frame must be non-empty without a leading '/'");
   if (!base_frame.empty() && base_frame[0] == '/') p.push_back("base_frame must not start with '/'");

@@ -303,12 +303,25 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   obstacles_ = local_map_.OccupiedCentres();
   if (options_.moving_obstacle_margin_m > 0.0) {
     constexpr int kRing = 8;
-    for (const Eigen::Vector2d& centre : local_map_.MovingCentres())
+    // A teammate whose state shows it standing still (turning on the spot, inching in a queue)
+    // flags its cells moving as it jiggles, but will not come closer: its cells get no margin.
+    // Packed at the start, the margin kept robots from turning on the spot next to each other.
+    const double body_reach = fp.OuterRadius() + 2.0 * cell_radius;
+    const auto on_still_teammate = [&](const Eigen::Vector2d& centre) {
+      for (const TeammateBody& body : teammates_)
+        if (body.has_velocity && body.velocity.norm() < options_.moving_obstacle_min_speed_mps &&
+            (centre - body.pose.translation()).norm() <= body_reach)
+          return true;
+      return false;
+    };
+    for (const Eigen::Vector2d& centre : local_map_.MovingCentres()) {
+      if (on_still_teammate(centre)) continue;
       for (int k = 0; k < kRing; ++k) {
         const double angle = 2.0 * M_PI * k / kRing;
         obstacles_.push_back(centre + options_.moving_obstacle_margin_m *
                                           Eigen::Vector2d(std::cos(angle), std::sin(angle)));
       }
+    }
   }
   const double resolution = local_map_.geometry().resolution_m;
   const double horizon_s = options_.moving_obstacle_prediction_s + latency_s_;

@@ -1,6 +1,7 @@
 #ifndef COOP_EXPLORE_NAVIGATOR_NAVIGATION_H_
 #define COOP_EXPLORE_NAVIGATOR_NAVIGATION_H_
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,14 +32,15 @@ struct NavigationOptions {
   // (the Pioneer 3-AT's) and the planner's robot_clearance_radius_m behind its centre: the laser
   // looks ahead only. Otherwise (or with a teammate right behind) the recovery only turns.
   double recovery_half_width_m = 0.2525;
-  // Right of way between teammates (the lower robot id goes first): a robot without progress for
-  // yield_after_s while a teammate with right of way is within yield_radius_m ahead of it (e.g. the
-  // two meet in a door; not one behind it on the same way) yields: it drives to a refuge within yield_search_m (off its own path ahead, at least
+  // Right of way between teammates (the one that leaves the start first goes first: the node's
+  // setRightOfWay): a robot without progress for yield_after_s while a teammate with right of way
+  // is within yield_radius_m on its way ahead (e.g. the two meet in a door; not one behind it on
+  // the same way, nor one beside the way) yields: it drives to a refuge within yield_search_m (off its own path ahead, at least
   // yield_clearance_m from those teammates, not in a narrow passage) and waits there until they are
   // farther than yield_radius_m from its way ahead (the path it had, from where it stopped, up to
   // yield_search_m), at most yield_max_s, then replans to its goal; at most max_yields
   // times per goal (a teammate parked next to the way must not hold it forever). A robot without
-  // progress for progress_timeout_s with any teammate ahead within yield_radius_m is queued, not
+  // progress for progress_timeout_s with any teammate on its way ahead within yield_radius_m is queued, not
   // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin.
   double yield_after_s = 3.0;
   double yield_radius_m = 2.0;
@@ -75,6 +77,27 @@ struct NavigationGoal {
 // the middle of a row) has its way out blocked by them; one at the edge of the group has not.
 // Returns each robot's rank (0 leaves first); a strict order, so nobody waits in a circle.
 std::vector<int> DepartureOrder(const std::vector<Eigen::Vector2d>& starts, double radius_m);
+
+// How long each teammate has stayed within radius_m of one place, from its states (by stamp):
+// a teammate that stands still for long is not getting out of anyone's way (stuck, or yielding
+// with nowhere to go), so plans go around it whatever its right of way.
+class StillnessTracker {
+ public:
+  explicit StillnessTracker(double radius_m = 0.3) : radius_m_(radius_m) {}
+  // A state of teammate `id`; older stamps than the last one are ignored.
+  void update(int id, const Eigen::Vector2d& position, double stamp_s);
+  // How long (to now_s) it has stayed within radius_m of where it settled; 0 if never heard.
+  double stillFor(int id, double now_s) const;
+
+ private:
+  struct Anchor {
+    Eigen::Vector2d position;
+    double since_s;
+    double last_s;
+  };
+  double radius_m_;
+  std::map<int, Anchor> anchors_;
+};
 
 enum class NavigationStatus { kIdle, kActive, kRecovering, kSucceeded, kAborted };
 const char* ToString(NavigationStatus status);
@@ -141,9 +164,10 @@ class Navigation {
   bool narrowAhead(const Costmap& costmap, const Pose2D& pose) const;
   // Whether a teammate with right of way is within `radius` of `position`.
   bool rightOfWayWithin(const Eigen::Vector2d& position, double radius) const;
-  // Whether a teammate with right of way is within yield_radius_m and ahead (along the path).
+  // Whether a teammate with right of way is within yield_radius_m and on the way ahead.
   bool rightOfWayAhead(const Pose2D& pose) const;
-  // Whether one of `robots` is within yield_radius_m and ahead (along the path).
+  // Whether one of `robots` is within yield_radius_m, in front, and within
+  // team_clearance_radius_m of the way ahead (the next yield_radius_m of the path).
   bool teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) const;
   // Whether a teammate with right of way is still within yield_radius_m of the way ahead.
   bool rightOfWayOnTheWay() const;

@@ -25,6 +25,10 @@ struct NavigatorOptions {
   // obstacle: they are cleared before the costmap is built (0: off). Default:
   // the Pioneer 3-AT's circumscribed radius 0.40 m plus a cell.
   double teammate_body_radius_m = 0.45;
+  // A teammate on the move that has stayed within 0.3 m of one place for this long (stuck, or
+  // yielding with nowhere to go) is planned around like one with right of way: a robot that
+  // waits for it to clear the way would wait for ever (0: off).
+  double stationary_teammate_s = 10.0;
   // A robot pose (tf) older than this stops the robot.
   double pose_timeout_s = 1.0;
   // Frames: map; empty base_frame = "robot_<robot_id>/base_link".
@@ -50,6 +54,7 @@ void VisitParameters(NavigatorOptions& o, Visitor&& visit) {
   visit("exploration_period_s", o.exploration_period_s);
   visit("team_state_timeout_s", o.team_state_timeout_s);
   visit("teammate_body_radius_m", o.teammate_body_radius_m);
+  visit("stationary_teammate_s", o.stationary_teammate_s);
   visit("pose_timeout_s", o.pose_timeout_s);
   visit("map_frame", o.map_frame);
   visit("base_frame", o.base_frame);

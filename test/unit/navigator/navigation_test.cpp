@@ -348,6 +348,23 @@ TEST_F(NavigationTest, TheDepartureHoldIsBounded) {
   EXPECT_EQ(eager.update(0.0, pose, costmap, false, {}).reason.find("in turn"), std::string::npos);
 }
 
+// Standing still is measured from where the teammate settled: small moves (turning on the spot,
+// estimate jitter) do not restart it, a move beyond the radius does; old states are ignored.
+TEST(StillnessTracker, CountsFromWhereTheTeammateSettled) {
+  StillnessTracker still(0.3);
+  EXPECT_EQ(still.stillFor(1, 5.0), 0.0);
+  still.update(1, {2.0, 5.0}, 1.0);
+  still.update(1, {2.2, 5.1}, 4.0);
+  EXPECT_DOUBLE_EQ(still.stillFor(1, 11.0), 10.0);
+  still.update(1, {2.4, 5.0}, 12.0);  // 0.4 m from where it settled: it moves
+  EXPECT_DOUBLE_EQ(still.stillFor(1, 13.0), 1.0);
+  still.update(1, {5.0, 5.0}, 11.5);  // older than the last state: ignored
+  EXPECT_DOUBLE_EQ(still.stillFor(1, 13.0), 1.0);
+  still.update(1, {std::nan(""), 5.0}, 14.0);
+  EXPECT_DOUBLE_EQ(still.stillFor(1, 14.0), 2.0);
+  EXPECT_EQ(still.stillFor(2, 14.0), 0.0);
+}
+
 // From the outside in: in a corner triangle (the test worlds' starts) the robot in the corner,
 // boxed in by the two others, goes last; in a row the middle one; apart, by id.
 TEST(DepartureOrder, TheLeastCrowdedLeavesFirst) {

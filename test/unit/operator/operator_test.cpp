@@ -344,6 +344,39 @@ TEST_F(OperatorTest, DoesNotTurnIntoATeammateBehindIt) {
   EXPECT_LT(turned_known, 0.5 * turned_blind);
 }
 
+// The same box driving up, but it is a teammate whose state shows it standing still by now (it
+// inched forward in a queue, it turns on the spot): no margin, as for the static box. With a
+// velocity in its state, the margin again.
+TEST_F(OperatorTest, NoMovingMarginOnATeammateStandingStill) {
+  const auto box_at = [](double x) {
+    return std::vector<Segment>{{{x, -0.25}, {x, 0.25}}, {{x, 0.25}, {x + 0.6, 0.25}}, {{x, -0.25}, {x + 0.6, -0.25}}};
+  };
+  const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
+  const double face = 0.313 + 0.9;
+  const auto decide = [&](bool teammate, double speed) {
+    SetUp();
+    if (teammate) {
+      TeammateBody body;
+      body.pose = Pose2D{face + 0.313, 0.0, M_PI};
+      body.has_velocity = true;
+      body.velocity = Eigen::Vector2d(-speed, 0.0);
+      op_->SetTeammates({body});
+    }
+    for (int k = 0; k < 15; ++k)
+      op_->AddScan(ScanWalls(sensor, box_at(std::max(face, face + 1.0 - 0.1 * k)), 361), sensor,
+                   base_.pose.translation(), now_ + 0.1 * k);
+    return op_->Step(base_.pose, {1.0, 0.0, true}, now_, 0.0);
+  };
+  const OperatorDecision unknown = decide(false, 0.0);
+  ASSERT_FALSE(op_->localMap().MovingCentres().empty());
+  const OperatorDecision standing = decide(true, 0.0);
+  ASSERT_FALSE(op_->localMap().MovingCentres().empty());
+  const OperatorDecision driving = decide(true, 0.5);
+  EXPECT_NEAR(standing.clearance_m, 0.9 - 0.025 * std::sqrt(2.0), 0.03);
+  EXPECT_NEAR(unknown.clearance_m, standing.clearance_m - options_.moving_obstacle_margin_m, 0.03);
+  EXPECT_NEAR(driving.clearance_m, unknown.clearance_m, 0.03);
+}
+
 // A teammate's state says it is 1 m ahead, but the laser sees free space there (its pose in this
 // robot's map is off, or it has gone): the scan wins, the robot drives on as without the state.
 TEST_F(OperatorTest, TheLaserOverridesATeammateStateInItsView) {
