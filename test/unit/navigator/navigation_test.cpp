@@ -178,6 +178,26 @@ TEST_F(NavigationTest, DoesNotYieldToATeammateBehind) {
   EXPECT_FALSE(nav.yielding());
 }
 
+// Nor is one beside the way ahead, in front but 1.2 m to the side (waiting next to a door the
+// robot is about to take): only a teammate whose body is on the way blocks it. The same teammate
+// on the way, 1.2 m ahead, makes it yield.
+TEST_F(NavigationTest, YieldsOnlyToATeammateOnTheWayAhead) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  const auto yields = [&](const Eigen::Vector2d& teammate) {
+    Navigation nav(options_);
+    const Pose2D pose{2.0, 2.0, 0.0};
+    NavigationGoal goal;
+    goal.position = {2.0, 4.5};
+    double now = 0.0;
+    EXPECT_TRUE(nav.start(goal, costmap, pose, {}, now).ok());
+    nav.setRightOfWay({teammate});
+    for (; now < 2.0 * options_.yield_after_s; now += kDt) nav.update(now, pose, costmap, false, {teammate});
+    return nav.yielding();
+  };
+  EXPECT_FALSE(yields({3.2, 2.6}));  // 1.34 m away, 1.2 m beside the way north
+  EXPECT_TRUE(yields({2.0, 3.2}));   // on it
+}
+
 // The recovery backs off blind (the laser looks ahead): not with a teammate right behind.
 TEST_F(NavigationTest, RecoveryDoesNotBackIntoATeammateBehind) {
   const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
