@@ -65,6 +65,7 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
     cancel();
     return plan;
   }
+  was_active_ = active_;
   goal_ = goal;
   planned_goal_ = plan.goal;
   turn_on_the_spot_ = goal.yaw_rad.has_value() &&
@@ -74,12 +75,23 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
   active_ = true;
   last_plan_s_ = now_s;
   best_remaining_m_ = plan.length_m;
-  last_progress_s_ = now_s;
-  recoveries_ = 0;
+  // A new goal does not make a stuck robot less stuck: one that replaces a goal followed until
+  // now, where the robot has not moved min_progress_m since its last progress, keeps the progress
+  // clock and the recovery, yield and wait counts. The exploration loop switches between nearby
+  // cells of a frontier every few seconds; with a fresh count each time, five robots converged
+  // on the last frontiers of the hospital demo waited for each other for 300 s, none of them
+  // ever aborting (so never blacklisting) its target.
+  const bool stalled = was_active_ && last_update_s_ && now_s - *last_update_s_ <= kReplacedWithinS &&
+                       (pose.translation() - progress_position_).norm() < options_.min_progress_m;
+  if (!stalled) {
+    last_progress_s_ = now_s;
+    progress_position_ = pose.translation();
+    recoveries_ = 0;
+    yields_ = 0;
+    waits_ = 0;
+  }
   recovery_start_s_.reset();
   yield_start_s_.reset();
-  yields_ = 0;
-  waits_ = 0;
   return plan;
 }
 
@@ -336,6 +348,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   NavigationStep step;
   if (!active_) return step;
   if (!pose.isFinite()) return abort("robot pose is not finite");
+  last_update_s_ = now_s;
 
   if (departure_pending_ && !turn_on_the_spot_) {  // turning on the spot is not leaving
     if (!departure_since_s_) departure_since_s_ = now_s;
@@ -427,6 +440,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   if (out.remaining_m < best_remaining_m_ - options_.min_progress_m) {
     best_remaining_m_ = out.remaining_m;
     last_progress_s_ = now_s;
+    progress_position_ = pose.translation();
   } else if (now_s - last_progress_s_ > options_.yield_after_s && yields_ < options_.max_yields &&
              rightOfWayAhead(pose)) {
     ++yields_;

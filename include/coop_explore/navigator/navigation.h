@@ -119,6 +119,10 @@ class Navigation {
 
   // Starts a goal: on a refused plan (NaN, outside the map, blocked / unreachable without a
   // reachable cell nearby) the previous goal is kept cancelled and the plan's reason returned.
+  // A goal that replaces one followed until now (within a second) while the robot has not moved
+  // min_progress_m since its last progress carries the stall over: the progress clock and the
+  // recovery, yield and wait counts go on, so switching goals does not keep a stuck robot from
+  // aborting.
   Plan start(const NavigationGoal& goal, const Costmap& costmap, const Pose2D& pose,
              const std::vector<Eigen::Vector2d>& other_robots, double now_s);
   void cancel();
@@ -196,6 +200,11 @@ class Navigation {
   std::vector<Eigen::Vector2d> depart_first_;
   std::vector<Eigen::Vector2d> plan_around_;
   bool departure_pending_ = true;
+  // The stall carried over to a goal that replaces one followed until now (see start()).
+  static constexpr double kReplacedWithinS = 1.0;
+  bool was_active_ = false;
+  std::optional<double> last_update_s_;  // the last update() of an active goal
+  Eigen::Vector2d progress_position_ = Eigen::Vector2d::Zero();  // where progress was last made
   bool turn_on_the_spot_ = false;  // the goal is within goal tolerance of where it started
   std::optional<double> departure_since_s_;  // when the departure hold began
 };

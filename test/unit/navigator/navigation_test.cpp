@@ -101,6 +101,39 @@ TEST_F(NavigationTest, StuckRobotRecoversThenAbortsWithAReasonInBoundedTime) {
   EXPECT_FALSE(nav.active());
 }
 
+// The same stuck robot given a new goal nearby every 3 s (the exploration loop switching between
+// cells of one frontier) aborts within the same bound: the stall carries over. A robot that made
+// progress, or a goal after a pause, starts afresh.
+TEST_F(NavigationTest, SwitchingGoalsDoesNotHideAStall) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  Navigation nav(options_);
+  const Pose2D pose{2.0, 4.5, 0.0};
+  const double bound = (options_.max_recoveries + 1) *
+                       (options_.progress_timeout_s + options_.recovery_duration_s) + 1.0;
+  NavigationGoal goal;
+  NavigationStep step;
+  int switches = 0;
+  for (; now_ < bound; now_ += kDt) {
+    if (std::fmod(now_ + 1e-9, 3.0) < kDt) {
+      goal.position = {8.0, switches % 2 == 0 ? 4.5 : 4.0};
+      ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+      ++switches;
+    }
+    step = nav.update(now_, pose, costmap, false, {});
+    if (step.status == NavigationStatus::kAborted) break;
+  }
+  ASSERT_EQ(step.status, NavigationStatus::kAborted) << "after " << switches << " goals: " << step.reason;
+  EXPECT_NE(step.reason.find("no progress"), std::string::npos) << step.reason;
+  EXPECT_GT(switches, 5);
+  // A goal after the abort (nothing followed until now) gets the full patience again.
+  ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+  const double fresh = now_;
+  for (; now_ < fresh + options_.progress_timeout_s - 1.0; now_ += kDt) {
+    step = nav.update(now_, pose, costmap, false, {});
+    ASSERT_EQ(step.status, NavigationStatus::kActive) << step.reason;
+  }
+}
+
 TEST_F(NavigationTest, ReplansWhenANewObstacleBlocksThePath) {
   // Two doors; the path takes the lower one, which is then closed in a new map.
   OccupancyGrid grid = TwoRooms(0.05, 1.0, 1.5);
@@ -221,7 +254,9 @@ TEST_F(NavigationTest, RecoveryDoesNotBackIntoATeammateBehind) {
   }
   EXPECT_TRUE(recovered);
   EXPECT_TRUE(backed_off_alone);  // without the teammate it does back off
-  // Driving with the teammate behind: stop mode (the operator's escape backs off blind too).
+  // Driving with the teammate behind: stop mode (the operator's escape backs off blind too). A
+  // fresh goal (the stuck one cancelled: its stall does not carry over).
+  nav.cancel();
   ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
   EXPECT_TRUE(nav.update(now_, pose, costmap, false, {{1.2, 4.5}}).command.stop_at_obstacles);
   EXPECT_FALSE(nav.update(now_ += kDt, pose, costmap, false, {{3.0, 4.5}}).command.stop_at_obstacles);
