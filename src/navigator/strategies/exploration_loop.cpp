@@ -299,8 +299,13 @@ bool ExplorationLoop::startLook(double now_s, const Pose2D& pose, const Costmap&
   if (reachable.size() != static_cast<size_t>(g.size())) return false;
   const Eigen::Vector2i centre = g.worldToCell(pose.translation());
   const int r = static_cast<int>(std::ceil(radius / g.resolution_m));
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  // The way to look is into the unknown: the sum of the directions from each such frontier cell
+  // to its unknown neighbours. (Not towards the cells themselves: they are the seen edge, in a
+  // line beside the robot when the unseen area is behind it, and their centre can lie ahead.)
+  Eigen::Vector2d into_unknown = Eigen::Vector2d::Zero();
   int cells = 0;
+  static constexpr int kDx[4] = {1, -1, 0, 0};
+  static constexpr int kDy[4] = {0, 0, 1, -1};
   for (int cy = std::max(0, centre.y() - r); cy <= std::min(g.height - 1, centre.y() + r); ++cy)
     for (int cx = std::max(0, centre.x() - r); cx <= std::min(g.width - 1, centre.x() + r); ++cx) {
       const int cell = g.index(cx, cy);
@@ -308,11 +313,14 @@ bool ExplorationLoop::startLook(double now_s, const Pose2D& pose, const Costmap&
       if ((p - pose.translation()).norm() > radius || !reachable[static_cast<size_t>(cell)] ||
           !IsFrontierCell(costmap, cell, options_.input.frontier_search.map_border_is_frontier))
         continue;
-      sum += p - pose.translation();
       ++cells;
+      for (int k = 0; k < 4; ++k)
+        if (g.contains(cx + kDx[k], cy + kDy[k]) && costmap.isUnknown(g.index(cx + kDx[k], cy + kDy[k])))
+          into_unknown += Eigen::Vector2d(kDx[k], kDy[k]);
     }
   if (cells == 0) return false;
-  const double heading = sum.norm() > 1e-9 ? std::atan2(sum.y(), sum.x()) : NormalizeAngle(pose.theta + M_PI);
+  const double heading = into_unknown.norm() > 1e-9 ? std::atan2(into_unknown.y(), into_unknown.x())
+                                                    : NormalizeAngle(pose.theta + M_PI);
   if (std::abs(NormalizeAngle(heading - pose.theta)) <= kLookToleranceRad) {
     // Already facing them: from here no laser will see them.
     looked_from_.push_back(pose.translation());

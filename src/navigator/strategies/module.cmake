@@ -61,7 +61,9 @@ endfunction()
 # corner robot of the start triangle waited in the lock from the start, the frontier behind it
 # within robot_body_radius_m of its own body. Since session 7 a robot that would wait or finish
 # turns on the spot to face such cells (ExplorationStep::heading_rad): 8 of 8 runs OK, each with
-# one look at the ~30 cells behind the corner robot. One by hand:
+# one look at the ~30 cells behind the corner robot. A clean-clone CI run then finished at 0.9845:
+# the look faced the seen edge beside the robot, not the unknown behind it; facing the unknown,
+# 8 of 8 runs OK (coverage 0.9917-0.9998). One by hand:
 #   rostest coop_explore exploration.test strategy:=multiwave_wait
 option(COOP_EXPLORATION_TESTS "Register the full-system exploration rostests" ON)
 set(COOP_EXPLORATION_TEST_STRATEGIES "nearest_frontier;multiwave;multiwave_wait;minpos;local_utility;global_utility"

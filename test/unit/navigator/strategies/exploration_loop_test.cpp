@@ -330,6 +330,27 @@ TEST_F(ExplorationLoopTest, ALookIsMadeOncePerPlace) {
   EXPECT_FALSE(plain.heading_rad.has_value());
 }
 
+// The robot in a room's corner, the unseen area behind it (x < 1 m), the wall just below it: the
+// frontier cells within its body radius are the seen edge, a line beside the robot running up
+// from the wall, their centre ahead-left of it. The look faces the unknown (-x), not that centre
+// (the CI failure of the exploration rostest at f6de3ef: the corner robot turned north and the
+// pocket behind it stayed unseen).
+TEST_F(ExplorationLoopTest, ALookFacesTheUnknownNotTheSeenEdge) {
+  options_.robot_body_radius_m = 0.45;
+  const Costmap c = MakeCostmap({"####################",  //
+                                 "??????????........##",  //
+                                 "??????????........##",  //
+                                 "??????????........##",  //
+                                 "??????????........##",  //
+                                 "??????????........##",  //
+                                 "####################"},
+                                0.1);
+  const ExplorationStep s = Make("nearest_frontier")->update(0.0, PoseAt(c, 11, 2), c, {});
+  ASSERT_EQ(s.kind, Step::kNewTarget) << s.reason;
+  ASSERT_TRUE(s.heading_rad.has_value());
+  EXPECT_NEAR(std::abs(*s.heading_rad), M_PI, 0.05);
+}
+
 // The multiwave_wait early finish of the exploration rostest: the corner robot of the start
 // triangle is in the lock (every other frontier is closer to a teammate), its own frontier lies
 // behind it. It looks instead of waiting with the pocket unexplored.
