@@ -65,7 +65,7 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
     cancel();
     return plan;
   }
-  was_active_ = active_;
+  const bool replacing = active_;
   goal_ = goal;
   planned_goal_ = plan.goal;
   turn_on_the_spot_ = goal.yaw_rad.has_value() &&
@@ -81,7 +81,7 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
   // cells of a frontier every few seconds; with a fresh count each time, five robots converged
   // on the last frontiers of the hospital demo waited for each other for 300 s, none of them
   // ever aborting (so never blacklisting) its target.
-  const bool stalled = was_active_ && last_update_s_ && now_s - *last_update_s_ <= kReplacedWithinS &&
+  const bool stalled = replacing && last_update_s_ && now_s - *last_update_s_ <= kReplacedWithinS &&
                        (pose.translation() - progress_position_).norm() < options_.min_progress_m;
   if (!stalled) {
     last_progress_s_ = now_s;
@@ -192,6 +192,17 @@ std::vector<int> DepartureOrder(const std::vector<Eigen::Vector2d>& starts, doub
   return rank;
 }
 
+std::vector<Eigen::Vector2d> Navigation::wayAhead(const Pose2D& pose, double length_m) const {
+  std::vector<Eigen::Vector2d> ahead = {pose.translation()};
+  const std::vector<Eigen::Vector2d>& path = follower_.path();
+  double travelled = 0.0;
+  for (size_t i = followed_segment_; i < path.size() && travelled <= length_m; ++i) {
+    if (i > followed_segment_) travelled += (path[i] - path[i - 1]).norm();
+    ahead.push_back(path[i]);
+  }
+  return ahead;
+}
+
 bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhead(pose, right_of_way_); }
 
 bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) const {
@@ -199,14 +210,8 @@ bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vect
   // where its body is on that way (within team_clearance_radius_m, the reach of another robot's
   // footprint): teammates behind follow the same way, and one beside the way (at a door the
   // robot is about to take, a teammate waiting next to it) is not in its way.
-  const std::vector<Eigen::Vector2d>& path = follower_.path();
-  std::vector<Eigen::Vector2d> ahead = {pose.translation()};
-  double travelled = 0.0;
-  for (size_t i = followed_segment_; i < path.size() && travelled < options_.yield_radius_m; ++i) {
-    travelled += (path[i] - ahead.back()).norm();
-    ahead.push_back(path[i]);
-  }
-  if (travelled < 1e-6)
+  std::vector<Eigen::Vector2d> ahead = wayAhead(pose, options_.yield_radius_m);
+  if (PathLength(ahead) < 1e-6)
     ahead.push_back(pose.translation() +
                     options_.yield_radius_m * Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta)));
   Eigen::Vector2d direction = ahead.back() - pose.translation();
@@ -239,13 +244,7 @@ void Navigation::startYield(double now_s, const Pose2D& pose, const Costmap& cos
   const int start = g.worldToIndex(pose.translation());
   // The way ahead: where the teammates with right of way come from, and what they must clear.
   std::vector<Eigen::Vector2d>& ahead = yield_ahead_;
-  ahead = {pose.translation()};
-  const std::vector<Eigen::Vector2d>& path = follower_.path();
-  double travelled = 0.0;
-  for (size_t i = followed_segment_; i < path.size() && travelled <= options_.yield_search_m; ++i) {
-    if (i > followed_segment_) travelled += (path[i] - path[i - 1]).norm();
-    ahead.push_back(path[i]);
-  }
+  ahead = wayAhead(pose, options_.yield_search_m);
   follower_.clear();
   if (start < 0) return;
   // The ways of the teammates with right of way to their targets, as far as a refuge could be.

@@ -242,14 +242,15 @@ class NavigatorNode {
     for (const auto& [id, state] : team_) {
       if (Parked(state) || std::abs(now_s - state.stamp_s) > options_.team_state_timeout_s) continue;
       const Eigen::Vector2d p = state.pose.translation();
-      if (goes_first(id)) {
+      const bool first = goes_first(id);
+      if (first) {
         robots.push_back(p);
         targets.push_back(state.has_target ? state.target : Eigen::Vector2d::Constant(std::nan("")));
+        depart_first.push_back(p);
       }
       const bool stationary = options_.stationary_teammate_s > 0.0 &&
                               stillness_.stillFor(id, now_s) >= options_.stationary_teammate_s;
-      if (goes_first(id) || at_start(id, p) || stationary) plan_around.push_back(p);
-      if (goes_first(id)) depart_first.push_back(p);
+      if (first || at_start(id, p) || stationary) plan_around.push_back(p);
     }
     for (int id = 0; id < static_cast<int>(config_.robot_starts.size()); ++id) {
       if (id == config_.robot_id || team_.count(id)) continue;

@@ -168,6 +168,8 @@ class Navigation {
   bool narrowAhead(const Costmap& costmap, const Pose2D& pose) const;
   // Whether a teammate with right of way is within `radius` of `position`.
   bool rightOfWayWithin(const Eigen::Vector2d& position, double radius) const;
+  // The robot's position and the path from the segment it follows, until length_m of it.
+  std::vector<Eigen::Vector2d> wayAhead(const Pose2D& pose, double length_m) const;
   // Whether a teammate with right of way is within yield_radius_m and on the way ahead.
   bool rightOfWayAhead(const Pose2D& pose) const;
   // Whether one of `robots` is within yield_radius_m, in front, and within
@@ -202,7 +204,6 @@ class Navigation {
   bool departure_pending_ = true;
   // The stall carried over to a goal that replaces one followed until now (see start()).
   static constexpr double kReplacedWithinS = 1.0;
-  bool was_active_ = false;
   std::optional<double> last_update_s_;  // the last update() of an active goal
   Eigen::Vector2d progress_position_ = Eigen::Vector2d::Zero();  // where progress was last made
   bool turn_on_the_spot_ = false;  // the goal is within goal tolerance of where it started

@@ -297,8 +297,6 @@ bool ExplorationLoop::startLook(double now_s, const Pose2D& pose, const Costmap&
   const GridGeometry& g = costmap.geometry;
   const std::vector<uint8_t>& reachable = workspace_.reachable;
   if (reachable.size() != static_cast<size_t>(g.size())) return false;
-  const Eigen::Vector2i centre = g.worldToCell(pose.translation());
-  const int r = static_cast<int>(std::ceil(radius / g.resolution_m));
   // The way to look is into the unknown: the sum of the directions from each such frontier cell
   // to its unknown neighbours. (Not towards the cells themselves: they are the seen edge, in a
   // line beside the robot when the unseen area is behind it, and their centre can lie ahead.)
@@ -306,18 +304,16 @@ bool ExplorationLoop::startLook(double now_s, const Pose2D& pose, const Costmap&
   int cells = 0;
   static constexpr int kDx[4] = {1, -1, 0, 0};
   static constexpr int kDy[4] = {0, 0, 1, -1};
-  for (int cy = std::max(0, centre.y() - r); cy <= std::min(g.height - 1, centre.y() + r); ++cy)
-    for (int cx = std::max(0, centre.x() - r); cx <= std::min(g.width - 1, centre.x() + r); ++cx) {
-      const int cell = g.index(cx, cy);
-      const Eigen::Vector2d p = g.cellToWorld(cx, cy);
-      if ((p - pose.translation()).norm() > radius || !reachable[static_cast<size_t>(cell)] ||
-          !IsFrontierCell(costmap, cell, options_.input.frontier_search.map_border_is_frontier))
-        continue;
-      ++cells;
-      for (int k = 0; k < 4; ++k)
-        if (g.contains(cx + kDx[k], cy + kDy[k]) && costmap.isUnknown(g.index(cx + kDx[k], cy + kDy[k])))
-          into_unknown += Eigen::Vector2d(kDx[k], kDy[k]);
-    }
+  ForEachCellInDisk(g, pose.translation(), radius, [&](int cell) {
+    if (!reachable[static_cast<size_t>(cell)] ||
+        !IsFrontierCell(costmap, cell, options_.input.frontier_search.map_border_is_frontier))
+      return;
+    ++cells;
+    const int cx = g.cellX(cell), cy = g.cellY(cell);
+    for (int k = 0; k < 4; ++k)
+      if (g.contains(cx + kDx[k], cy + kDy[k]) && costmap.isUnknown(g.index(cx + kDx[k], cy + kDy[k])))
+        into_unknown += Eigen::Vector2d(kDx[k], kDy[k]);
+  });
   if (cells == 0) return false;
   const double heading = into_unknown.norm() > 1e-9 ? std::atan2(into_unknown.y(), into_unknown.x())
                                                     : NormalizeAngle(pose.theta + M_PI);
