@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 set(COOP_CATKIN_COMPONENTS
   roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-  actionlib actionlib_msgs move_base_msgs tf2 tf2_ros tf2_msgs tf2_geometry_msgs pluginlib)
+  actionlib actionlib_msgs move_base_msgs tf2 tf2_ros tf2_msgs tf2_geometry_msgs pluginlib nodelet)
 find_package(catkin REQUIRED COMPONENTS ${COOP_CATKIN_COMPONENTS} message_generation)
 
 find_package(Eigen3 REQUIRED)
@@ -60,6 +60,4 @@ install(DIRECTORY scripts/coop_eval DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION
 
 install(DIRECTORY launch config worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-if(EXISTS ${PROJECT_SOURCE_DIR}/strategy_plugins.xml)
-  install(FILES strategy_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-endif()
+install(FILES strategy_plugins.xml nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

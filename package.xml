@@ -28,6 +28,7 @@
   <depend>tf2_msgs</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>pluginlib</depend>
+  <depend>nodelet</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>libceres-dev</depend>
@@ -44,5 +45,6 @@
 
   <export>
     <coop_explore plugin="${prefix}/strategy_plugins.xml"/>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
 </package>

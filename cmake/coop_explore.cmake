@@ -13,13 +13,29 @@ function(coop_add_library name)
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 endfunction()
 
-# coop_add_node(<executable> SOURCES ... [LIBS ...])
-# A ROS node: waits for the generated messages and links the catkin libraries.
+# coop_add_node(<executable> [FACTORY <function>] SOURCES ... [LIBS ...])
+# A ROS node: waits for the generated messages and links the catkin libraries. With FACTORY (a
+# robot node, include/coop_explore/common/ros/node_runner.h): SOURCES build the shared library
+# coop_explore_<executable>_node, which is also the node's nodelet plugin (nodelet_plugins.xml), and
+# the executable is src/common/ros/node_main.cpp calling coop_explore::<function>.
 function(coop_add_node name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
-  target_link_libraries(${name} ${ARG_LIBS} ${catkin_LIBRARIES})
+  cmake_parse_arguments(ARG "" "FACTORY" "SOURCES;LIBS" ${ARGN})
+  if(ARG_FACTORY)
+    set(lib ${PROJECT_NAME}_${name}_node)
+    add_library(${lib} SHARED ${ARG_SOURCES})
+    add_dependencies(${lib} ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+    target_link_libraries(${lib} ${ARG_LIBS} ${catkin_LIBRARIES})
+    add_executable(${name} ${PROJECT_SOURCE_DIR}/src/common/ros/node_main.cpp)
+    target_compile_definitions(${name} PRIVATE COOP_NODE_NAME="${name}" COOP_NODE_FACTORY=${ARG_FACTORY})
+    target_link_libraries(${name} ${lib} ${catkin_LIBRARIES})
+    install(TARGETS ${lib}
+      ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+      LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  else()
+    add_executable(${name} ${ARG_SOURCES})
+    add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+    target_link_libraries(${name} ${ARG_LIBS} ${catkin_LIBRARIES})
+  endif()
   install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endfunction()
 

@@ -19,6 +19,8 @@
   <arg name="radio_bandwidth_bytes_per_s" default="0.0"/>
   <arg name="required" default="false"/>            <!-- a dying node ends the launch -->
   <arg name="output" default="log"/>
+  <!-- true: only the parameters; the nodes run as nodelets of one team_manager (sim_team.launch). -->
+  <arg name="single_process" default="false"/>
   <!-- Gates, for tests and partial systems. -->
   <arg name="with_operator" default="true"/>
   <arg name="with_mapper" default="true"/>
@@ -31,31 +33,31 @@
 
   <arg name="starts_cmd" value="$(find coop_explore)/scripts/world_starts.py --world '$(arg world)' --robots $(arg robots) --starts '$(arg starts)'"/>
 
+  <!-- Each node's parameters are set in its namespace (robot_<id>/<node>), so that the node reads
+       the same ones whether it runs as its own process (below) or as a nodelet of team_manager
+       (single_process:=true, launch/sim_team.launch), which then starts no process here. -->
+  <arg name="as_process" value="$(eval str(arg('single_process')).lower() not in ('true', '1'))"/>
   <group ns="robot_$(arg robot_id)">
     <param name="actionlib_status_frequency" value="$(arg actionlib_status_frequency)"/>
-    <node if="$(arg with_operator)" pkg="coop_explore" type="operator" name="operator"
-          required="$(arg required)" output="$(arg output)">
+    <group if="$(arg with_operator)" ns="operator">
       <rosparam file="$(find coop_explore)/config/operator.yaml" command="load"/>
       <!-- The operator refuses parameters it does not read, and it needs no start poses. -->
       <param name="robot_id" value="$(arg robot_id)"/>
-    </node>
-    <node if="$(arg with_mapper)" pkg="coop_explore" type="mapper" name="mapper"
-          required="$(arg required)" output="$(arg output)">
+    </group>
+    <group if="$(arg with_mapper)" ns="mapper">
       <rosparam file="$(find coop_explore)/config/mapper.yaml" command="load"/>
       <param name="robot_id" value="$(arg robot_id)"/>
       <param name="starts" command="$(arg starts_cmd)"/>
-    </node>
-    <node if="$(arg with_navigator)" pkg="coop_explore" type="navigator" name="navigator"
-          required="$(arg required)" output="$(arg output)">
+    </group>
+    <group if="$(arg with_navigator)" ns="navigator">
       <rosparam file="$(find coop_explore)/config/navigator.yaml" command="load"/>
       <rosparam file="$(find coop_explore)/config/exploration.yaml" command="load"/>
       <param name="robot_id" value="$(arg robot_id)"/>
       <param name="starts" command="$(arg starts_cmd)"/>
       <param name="strategy" value="$(arg strategy)"/>
       <param name="explore_on_start" value="$(arg explore)"/>
-    </node>
-    <node if="$(arg with_gateway)" pkg="coop_explore" type="gateway" name="gateway"
-          required="$(arg required)" output="$(arg output)">
+    </group>
+    <group if="$(arg with_gateway)" ns="gateway">
       <rosparam file="$(find coop_explore)/config/gateway.yaml" command="load"/>
       <param name="robot_id" value="$(arg robot_id)"/>
       <param name="starts" command="$(arg starts_cmd)"/>
@@ -66,6 +68,16 @@
       <param name="radio/packet_loss" value="$(arg radio_packet_loss)"/>
       <param name="radio/latency_s" value="$(arg radio_latency_s)"/>
       <param name="radio/bandwidth_bytes_per_s" value="$(arg radio_bandwidth_bytes_per_s)"/>
-    </node>
+    </group>
+    <group if="$(arg as_process)">
+      <node if="$(arg with_operator)" pkg="coop_explore" type="operator" name="operator"
+            required="$(arg required)" output="$(arg output)"/>
+      <node if="$(arg with_mapper)" pkg="coop_explore" type="mapper" name="mapper"
+            required="$(arg required)" output="$(arg output)"/>
+      <node if="$(arg with_navigator)" pkg="coop_explore" type="navigator" name="navigator"
+            required="$(arg required)" output="$(arg output)"/>
+      <node if="$(arg with_gateway)" pkg="coop_explore" type="gateway" name="gateway"
+            required="$(arg required)" output="$(arg output)"/>
+    </group>
   </group>
 </launch>

@@ -33,6 +33,9 @@
   <arg name="end_on_finish" default="false"/>       <!-- the launch ends when the evaluator has written the result -->
   <arg name="required" default="false"/>            <!-- any node dying ends the launch (batch runs) -->
   <arg name="output" default="log"/>
+  <!-- The robots' nodes as nodelets of one team_manager process (in-process messages, /clock and
+       /tf once): several times faster than 4 processes per robot. false: one process per node. -->
+  <arg name="single_process" default="true"/>
   <arg name="with_simulator" default="true"/>
   <arg name="with_operator" default="true"/>
   <arg name="with_mapper" default="true"/>
@@ -76,7 +79,14 @@
     <arg name="with_navigator" value="$(arg with_navigator)"/>
     <arg name="with_gateway" value="$(arg with_gateway)"/>
     <arg name="actionlib_status_frequency" value="$(arg actionlib_status_frequency)"/>
+    <arg name="single_process" value="$(arg single_process)"/>
   </include>
+  <node if="$(arg single_process)" pkg="coop_explore" type="team_manager" name="team_manager"
+        required="$(arg required)" output="$(arg output)">
+    <param name="robots" value="$(arg robots)"/>
+    <!-- The nodes the with_* arguments leave in. -->
+    <rosparam param="nodes" subst_value="true">$(eval (['operator'] if str(arg('with_operator')).lower() in ('true', '1') else []) + (['mapper'] if str(arg('with_mapper')).lower() in ('true', '1') else []) + (['navigator'] if str(arg('with_navigator')).lower() in ('true', '1') else []) + (['gateway'] if str(arg('with_gateway')).lower() in ('true', '1') else []))</rosparam>
+  </node>
 
   <node if="$(arg evaluate)" pkg="coop_explore" type="evaluator.py" name="evaluator"
         required="$(arg end_on_finish)" output="$(arg output)">

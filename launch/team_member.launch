@@ -20,6 +20,7 @@
   <arg name="with_mapper"/>
   <arg name="with_navigator"/>
   <arg name="with_gateway"/>
+  <arg name="single_process" default="false"/>
   <arg name="actionlib_status_frequency" default="5.0"/>
 
   <include file="$(find coop_explore)/launch/robot.launch" pass_all_args="true"/>

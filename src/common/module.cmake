@@ -1,4 +1,5 @@
-# common: grids, poses, the wavefront primitive, seeded random streams. ROS-free.
+# common: grids, poses, the wavefront primitive, seeded random streams (ROS-free); the node runner
+# (include/coop_explore/common/ros/) and the team_manager process.
 coop_add_library(coop_common
   SOURCES src/common/pose2d.cpp src/common/random.cpp src/common/wavefront.cpp
   LIBS Eigen3::Eigen)
@@ -9,3 +10,7 @@ coop_add_unit_test(test_common
   LIBS coop_common)
 
 coop_add_bench(wavefront SOURCES test/bench/wavefront_bench.cpp LIBS coop_common)
+
+# The robot nodes as nodelets in one process (src/common/ros/team_manager_node.cpp); the nodelets
+# themselves are built by each node's module (coop_add_node FACTORY).
+coop_add_node(team_manager SOURCES src/common/ros/team_manager_node.cpp)

@@ -8,7 +8,7 @@ coop_add_rostest(test/integration/evaluator_coverage.test)
 coop_add_rostest(test/integration/evaluator_start_gate.test)
 
 # The whole team: only where every node of it is built (COOP_MODULES may be a subset).
-set(_coop_team_targets simulator operator mapper navigator gateway)
+set(_coop_team_targets simulator operator mapper navigator gateway team_manager)
 set(_coop_team_complete TRUE)
 foreach(t ${_coop_team_targets})
   if(NOT TARGET ${t})
@@ -18,6 +18,7 @@ endforeach()
 if(CATKIN_ENABLE_TESTING AND _coop_team_complete)
   find_package(rostest REQUIRED)
   add_rostest(test/integration/team_launch.test ARGS robots:=3 DEPENDENCIES ${_coop_team_targets})
+  add_rostest(test/integration/team_launch_processes.test DEPENDENCIES ${_coop_team_targets})
 endif()
 # A short batch end to end (4 runs of 3 robots in a small world, each on its own roscore, about
 # 150 s wall here). In CI since robots leave the start in turn (before, robots 0 and 1 of the start

@@ -6,6 +6,7 @@
 #include <queue>
 #include <set>
 
+#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
 #include "coop_explore/LinkStatistics.h"
@@ -13,6 +14,7 @@
 #include "coop_explore/RobotState.h"
 #include "coop_explore/TeamSync.h"
 #include "coop_explore/common/ros/clock_timer.h"
+#include "coop_explore/common/ros/node_runner.h"
 #include "coop_explore/gateway/gateway_options.h"
 #include "coop_explore/gateway/radio_model.h"
 #include "coop_explore/gateway/team_channel.h"
@@ -298,22 +300,24 @@ class GatewayNode {
 
 }  // namespace
 }  // namespace gateway
-}  // namespace coop_explore
 
-int main(int argc, char** argv) {
-  using namespace coop_explore::gateway;
-  ros::init(argc, argv, "gateway");
-  ros::NodeHandle nh, pnh("~");
+std::shared_ptr<void> CreateGatewayNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  using namespace gateway;
   std::vector<std::string> problems;
   const GatewayOptions options = ReadGatewayOptions(*MakeRosParamReader(pnh), &problems);
   for (const std::string& p : options.Validate()) problems.push_back(p);
   if (!problems.empty()) {
     ROS_FATAL("gateway: refusing to start:%s", JoinProblems(problems).c_str());
-    return 1;
+    return nullptr;
   }
-  GatewayNode node(nh, options);
+  auto node = std::make_shared<GatewayNode>(nh, options);
   ROS_INFO("gateway %u of %u: radio model %s", options.robot_id, options.team_size,
            options.radio.enabled ? "on" : "off (perfect links)");
-  ros::spin();
-  return 0;
+  return node;
 }
+
+class GatewayNodelet : public FactoryNodelet<CreateGatewayNode> {};
+
+}  // namespace coop_explore
+
+PLUGINLIB_EXPORT_CLASS(coop_explore::GatewayNodelet, nodelet::Nodelet)

@@ -4,7 +4,7 @@ coop_add_library(coop_gateway
           src/gateway/radio_model.cpp src/gateway/gateway_options.cpp
   LIBS coop_common OpenSSL::Crypto ZLIB::ZLIB yaml-cpp)
 
-coop_add_node(gateway
+coop_add_node(gateway FACTORY CreateGatewayNode
   SOURCES src/gateway/gateway_node.cpp src/gateway/conversions.cpp
   LIBS coop_gateway)
 coop_add_node(wifi_relay

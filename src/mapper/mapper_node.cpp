@@ -8,6 +8,7 @@
 #include <coop_explore/MapperStatus.h>
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/buffer.h>
@@ -17,6 +18,7 @@
 
 #include "conversions.h"
 #include "coop_explore/common/ros/clock_timer.h"
+#include "coop_explore/common/ros/node_runner.h"
 #include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/mapper/mapper.h"
 #include "coop_explore/mapper/mapper_options_io.h"
@@ -30,8 +32,9 @@ constexpr double kWarnPeriodS = 5.0;
 
 class MapperNode {
  public:
-  MapperNode(ros::NodeHandle nh, const MapperOptions& options, const MapperNodeOptions& node_options,
-             int robot_id, std::vector<Pose2D> starts, std::unique_ptr<Mapper> mapper)
+  MapperNode(ros::NodeHandle nh, const std::string& name, const MapperOptions& options,
+             const MapperNodeOptions& node_options, int robot_id, std::vector<Pose2D> starts,
+             std::unique_ptr<Mapper> mapper)
       : nh_(nh),
         options_(options),
         node_options_(node_options),
@@ -40,7 +43,8 @@ class MapperNode {
         odom_frame_(OdomFrame(robot_id)),
         base_frame_(BaseFrame(robot_id)),
         mapper_(std::move(mapper)),
-        tf_listener_(tf_buffer_) {
+        tf_listener_(tf_buffer_),
+        progress_(nh_, name) {
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>(kMapTopic, 1, true);
     // Latched: a gateway that subscribes late still gets the last keyframe (it dedups by seq and
     // announces the seqs it never got as holes).
@@ -305,14 +309,11 @@ bool ReadParameters(const ros::NodeHandle& pnh, int* robot_id, std::vector<Pose2
 
 }  // namespace
 }  // namespace mapper
-}  // namespace coop_explore
 
-int main(int argc, char** argv) {
-  using namespace coop_explore::mapper;
-  ros::init(argc, argv, "mapper");
-  ros::NodeHandle nh, pnh("~");
+std::shared_ptr<void> CreateMapperNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  using namespace mapper;
   int robot_id = -1;
-  std::vector<coop_explore::Pose2D> starts;
+  std::vector<Pose2D> starts;
   MapperOptions options;
   MapperNodeOptions node_options;
   std::vector<std::string> problems;
@@ -320,10 +321,15 @@ int main(int argc, char** argv) {
     std::ostringstream text;
     for (const auto& p : problems) text << "\n  - " << p;
     ROS_FATAL("mapper: refusing to start, bad parameters:%s", text.str().c_str());
-    return 1;
+    return nullptr;
   }
   auto mapper = std::make_unique<Mapper>(options, robot_id, starts);
-  MapperNode node(nh, options, node_options, robot_id, starts, std::move(mapper));
-  ros::spin();
-  return 0;
+  return std::make_shared<MapperNode>(nh, pnh.getNamespace(), options, node_options, robot_id, starts,
+                                      std::move(mapper));
 }
+
+class MapperNodelet : public FactoryNodelet<CreateMapperNode> {};
+
+}  // namespace coop_explore
+
+PLUGINLIB_EXPORT_CLASS(coop_explore::MapperNodelet, nodelet::Nodelet)

@@ -11,7 +11,7 @@ coop_add_unit_test(test_mapper
   LIBS coop_mapper)
 
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/mapper/mapper_node.cpp)
-  coop_add_node(mapper
+  coop_add_node(mapper FACTORY CreateMapperNode
     SOURCES src/mapper/mapper_node.cpp src/mapper/conversions.cpp
     LIBS coop_mapper)
 endif()

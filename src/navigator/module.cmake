@@ -10,7 +10,7 @@ coop_add_library(coop_navigator
 
 # The node hosts the exploration loop: it needs the strategies module (built before this one).
 if(TARGET coop_strategies)
-  coop_add_node(navigator
+  coop_add_node(navigator FACTORY CreateNavigatorNode
     SOURCES src/navigator/navigator_node.cpp src/navigator/conversions.cpp
     LIBS coop_navigator coop_strategies)
 else()

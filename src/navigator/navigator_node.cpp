@@ -13,6 +13,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <pluginlib/class_loader.hpp>
+#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
@@ -23,6 +24,7 @@
 #include "conversions.h"
 #include "coop_explore/ExploreAction.h"
 #include "coop_explore/common/ros/clock_timer.h"
+#include "coop_explore/common/ros/node_runner.h"
 #include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/common/pose2d.h"
 #include "coop_explore/navigator/costmap_builder.h"
@@ -116,7 +118,8 @@ class NavigatorNode {
         navigation_(config.node.navigation),
         tf_listener_(tf_buffer_),
         move_base_server_(nh_, topics::kMoveBase, false),
-        explore_server_(nh_, topics::kExplore, false) {
+        explore_server_(nh_, topics::kExplore, false),
+        progress_(nh_, pnh_.getNamespace()) {
     cmd_pub_ = nh_.advertise<coop_explore::Command>(topics::kCommand, 1);
     plan_pub_ = nh_.advertise<nav_msgs::Path>(topics::kPlan, 1, /*latch=*/true);
     state_pub_ = nh_.advertise<coop_explore::RobotState>(topics::kState, 5);
@@ -730,14 +733,15 @@ class NavigatorNode {
 
 }  // namespace
 }  // namespace nav
+
+std::shared_ptr<void> CreateNavigatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  const std::optional<nav::Config> config = nav::LoadConfig(pnh);
+  if (!config) return nullptr;
+  return std::make_shared<nav::NavigatorNode>(nh, pnh, *config);
+}
+
+class NavigatorNodelet : public FactoryNodelet<CreateNavigatorNode> {};
+
 }  // namespace coop_explore
 
-int main(int argc, char** argv) {
-  ros::init(argc, argv, "navigator");
-  ros::NodeHandle nh, pnh("~");
-  const std::optional<coop_explore::nav::Config> config = coop_explore::nav::LoadConfig(pnh);
-  if (!config) return 1;
-  coop_explore::nav::NavigatorNode node(nh, pnh, *config);
-  ros::spin();
-  return 0;
-}
+PLUGINLIB_EXPORT_CLASS(coop_explore::NavigatorNodelet, nodelet::Nodelet)

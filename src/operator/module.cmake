@@ -7,7 +7,7 @@ coop_add_library(coop_operator
   LIBS coop_common ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(coop_operator PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-coop_add_node(operator
+coop_add_node(operator FACTORY CreateOperatorNode
   SOURCES src/operator/operator_node.cpp src/operator/conversions.cpp
   LIBS coop_operator)
 

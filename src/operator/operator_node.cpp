@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
+#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Bool.h>
@@ -19,6 +20,7 @@
 #include "coop_explore/Command.h"
 #include "coop_explore/RobotState.h"
 #include "coop_explore/common/ros/clock_timer.h"
+#include "coop_explore/common/ros/node_runner.h"
 #include "coop_explore/common/ros/sim_progress.h"
 #include "coop_explore/operator/operator.h"
 #include "coop_explore/operator/parameters.h"
@@ -42,8 +44,8 @@ struct Frames {
 
 class OperatorNode {
  public:
-  OperatorNode(ros::NodeHandle nh, const OperatorParameters& params, const Frames& frames,
-               std::unique_ptr<Operator> core, int robot_id)
+  OperatorNode(ros::NodeHandle nh, const std::string& name, const OperatorParameters& params,
+               const Frames& frames, std::unique_ptr<Operator> core, int robot_id)
       : nh_(nh),
         params_(params),
         frames_(frames),
@@ -52,7 +54,8 @@ class OperatorNode {
         teammates_(params.core.teammates),
         // The listener fills the buffer from the node's own callback queue (no thread of its
         // own), so a tf message is in the buffer before OnTf below sees the same message.
-        listener_(buffer_, nh_, /*spin_thread=*/false) {
+        listener_(buffer_, nh_, /*spin_thread=*/false),
+        progress_(nh_, name) {
     cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>(topics::kCmdVel, 1);
     stuck_pub_ = nh_.advertise<std_msgs::Bool>(topics::kStuck, 1, /*latch=*/true);
     if (params_.node.publish_markers)
@@ -290,9 +293,11 @@ std::vector<std::string> ReadParameters(const ros::NodeHandle& pnh, OperatorPara
   return problems;
 }
 
-int Run(int argc, char** argv) {
-  ros::init(argc, argv, "operator");
-  ros::NodeHandle nh, pnh("~");
+}  // namespace
+}  // namespace op
+
+std::shared_ptr<void> CreateOperatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  using namespace op;
   int robot_id = 0;
   if (!pnh.getParam("robot_id", robot_id)) nh.param("robot_id", robot_id, 0);
   Frames frames;
@@ -305,19 +310,17 @@ int Run(int argc, char** argv) {
   if (!problems.empty()) {
     for (const std::string& p : problems) ROS_FATAL("operator: parameter problem: %s", p.c_str());
     ROS_FATAL("operator: refusing to start (%zu parameter problems)", problems.size());
-    return 1;
+    return nullptr;
   }
   auto core = std::make_unique<Operator>(params.core);
   ROS_INFO("operator: robot %d, frames %s -> %s, %zu arcs, lookup of %zu entries", robot_id,
            frames.odom.c_str(), frames.base.c_str(), core->arcTable().arcs().size(),
            core->arcTable().entryCount());
-  OperatorNode node(nh, params, frames, std::move(core), robot_id);
-  ros::spin();
-  return 0;
+  return std::make_shared<OperatorNode>(nh, pnh.getNamespace(), params, frames, std::move(core), robot_id);
 }
 
-}  // namespace
-}  // namespace op
+class OperatorNodelet : public FactoryNodelet<CreateOperatorNode> {};
+
 }  // namespace coop_explore
 
-int main(int argc, char** argv) { return coop_explore::op::Run(argc, argv); }
+PLUGINLIB_EXPORT_CLASS(coop_explore::OperatorNodelet, nodelet::Nodelet)

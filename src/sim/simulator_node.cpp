@@ -291,6 +291,7 @@ class SimulatorNode {
       ROS_WARN_THROTTLE(5.0, "simulator: dropped a progress report without a node name");
       return;
     }
+    if (!msg->process.empty()) processes_[msg->node] = msg->process;
     switch (sync_.Report(msg->node, static_cast<int64_t>(msg->until.toNSec()))) {
       case ProgressSync::ReportOutcome::kJoined:
         ROS_INFO("simulator: lockstep: %s joins (done until %.3f s)", msg->node.c_str(),
@@ -338,10 +339,15 @@ class SimulatorNode {
     if (sync_.MayAdvanceTo(next_ns)) return true;
     PublishClock();  // the nodes' timers due now must fire: they may be what the clock waits for
     const ros::WallTime start = ros::WallTime::now();
+    // A participant runs while its process does (a nodelet's manager, or the node itself).
+    const auto alive = [this](const std::string& node) {
+      const auto process = processes_.find(node);
+      return NodeRuns(process != processes_.end() ? process->second : node);
+    };
     while (!sync_.MayAdvanceTo(next_ns) && ros::ok() && !paused_) {
       std::vector<std::string> slow;
       for (const std::string& node :
-           sync_.DropSilent(next_ns, ros::WallTime::now().toSec(), NodeRuns, &slow))
+           sync_.DropSilent(next_ns, ros::WallTime::now().toSec(), alive, &slow))
         ROS_WARN("simulator: lockstep: %s made no progress for %.1f s (wall) at %.3f s (sim) and "
                  "does not answer (or not for lockstep_live_timeout_s): not waiting for it until "
                  "it reports again",
@@ -468,6 +474,7 @@ class SimulatorNode {
   std::vector<Publishers> publishers_;
   std::vector<ros::Subscriber> cmd_subs_;
   ros::Subscriber progress_sub_;
+  std::map<std::string, std::string> processes_;  // lockstep participant -> the ROS node it runs in
   std::vector<ros::ServiceServer> services_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;

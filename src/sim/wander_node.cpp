@@ -23,7 +23,7 @@ namespace {
 class WanderNode {
  public:
   WanderNode(int robots, uint64_t seed, const WanderOptions& options, double work_s)
-      : work_s_(work_s) {
+      : work_s_(work_s), progress_(ros::NodeHandle(), ros::this_node::getName()) {
     ros::NodeHandle nh;
     for (int i = 0; i < robots; ++i) {
       ros::NodeHandle robot_nh(nh, RobotNamespace(i));

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Checks a running sim_team.launch: nodes per namespace, frames, start poses, no extra robot."""
+"""Checks a running sim_team.launch: nodes per namespace (processes, or nodelets of one
+team_manager), frames, start poses, no extra robot."""
 
 import time
 import unittest
@@ -9,6 +10,7 @@ import rosnode
 import rospy
 import rostest
 import tf2_ros
+from nodelet.srv import NodeletList
 from std_msgs.msg import String
 
 
@@ -19,6 +21,7 @@ class TeamLaunchTest(unittest.TestCase):
         cls.n = int(rospy.get_param("~robots"))
         cls.modules = [m for m in ("operator", "mapper", "navigator", "gateway")
                        if rospy.get_param("~with_" + m)]
+        cls.single_process = bool(rospy.get_param("~single_process"))
         cls.tf = tf2_ros.Buffer()
         cls.listener = tf2_ros.TransformListener(cls.tf)
 
@@ -31,11 +34,23 @@ class TeamLaunchTest(unittest.TestCase):
         return predicate()
 
     def test_every_node_in_its_namespace(self):
-        wanted = {"/simulator", "/evaluator"} | {"/robot_%d/%s" % (r, m) for r in range(self.n)
-                                                 for m in self.modules}
-        self.assertTrue(self.wait_for(lambda: wanted <= set(rosnode.get_node_names())),
-                        "missing nodes: %s" % sorted(wanted - set(rosnode.get_node_names())))
-        extra = [n for n in rosnode.get_node_names() if n.startswith("/robot_%d/" % self.n)]
+        robot_nodes = {"/robot_%d/%s" % (r, m) for r in range(self.n) for m in self.modules}
+        processes = {"/simulator", "/evaluator"}
+        processes |= {"/team_manager"} if self.single_process else robot_nodes
+        self.assertTrue(self.wait_for(lambda: processes <= set(rosnode.get_node_names())),
+                        "missing nodes: %s" % sorted(processes - set(rosnode.get_node_names())))
+        running = set(rosnode.get_node_names())
+        if self.single_process:
+            self.assertFalse(robot_nodes & running, "single_process:=true must start no node process")
+            rospy.wait_for_service("/team_manager/list", timeout=30)
+            listed = rospy.ServiceProxy("/team_manager/list", NodeletList)
+
+            def loaded():
+                return set(listed().nodelets)
+            self.assertTrue(self.wait_for(lambda: robot_nodes <= loaded()),
+                            "nodelets not loaded: %s" % sorted(robot_nodes - loaded()))
+            running |= loaded()
+        extra = [n for n in running if n.startswith("/robot_%d/" % self.n)]
         self.assertEqual(extra, [], "robots:=%d must start no robot_%d" % (self.n, self.n))
 
     def test_robot_params_and_start_poses(self):

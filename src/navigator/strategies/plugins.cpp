@@ -1,4 +1,4 @@
-// The pluginlib exports of the built-in strategies (the only PLUGINLIB_EXPORT_CLASS lines;
+// The pluginlib exports of the built-in strategies (the strategies' PLUGINLIB_EXPORT_CLASS lines;
 // listed in strategy_plugins.xml at the repository root).
 #include <pluginlib/class_list_macros.hpp>
 

@@ -13,9 +13,11 @@
 // Only in simulation: enabled when /use_sim_time and /sim/lockstep are both true (set by
 // launch/simulator.launch); otherwise every call is a no-op, so real robots never publish it.
 // Until its first Done() a node reports the clock at start-up + kStartupGraceS, the time by which
-// it must have had its first input. Not thread-safe: call it from the node's spinner thread.
+// it must have had its first input. Not thread-safe: call it from the node's spinner thread (or
+// its nodelet's callback queue).
 
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -32,17 +34,26 @@ class SimProgressReporter {
   static constexpr const char* kTopic = "/sim/progress";
   static constexpr const char* kEnableParam = "/sim/lockstep";
   static constexpr double kStartupGraceS = 1.0;
+  static constexpr uint32_t kQueueSize = 1000;
 
-  SimProgressReporter() {
+  // `nh`: the node's handle (its callback queue serves the connection callback below); `name`: the
+  // node's name in the lockstep, unique in the team: its private namespace ("/robot_0/mapper"),
+  // which is the node's name when it runs as a process and the nodelet's name in a manager.
+  SimProgressReporter(ros::NodeHandle nh, std::string name) {
     bool sim_time = false, lockstep = false;
     ros::param::get("/use_sim_time", sim_time);
     ros::param::get(kEnableParam, lockstep);
     enabled_ = sim_time && lockstep;
     if (!enabled_) return;
-    ros::NodeHandle nh;
-    pub_ = nh.advertise<coop_explore::SimProgress>(kTopic, 1, /*latch=*/true);
-    msg_.node = ros::this_node::getName();
+    msg_.node = std::move(name);
+    msg_.process = ros::this_node::getName();
     msg_.until = ros::Time::now() + ros::Duration(kStartupGraceS);
+    // Nodelets in one process share one publication: its queue holds the reports of all of them
+    // (a dropped report stalls the clock until the timeout), and its latch only the last one, so
+    // each reporter sends its own report again to every new subscriber.
+    pub_ = nh.advertise<coop_explore::SimProgress>(
+        kTopic, kQueueSize, [this](const ros::SingleSubscriberPublisher& link) { link.publish(msg_); },
+        ros::SubscriberStatusCallback(), ros::VoidConstPtr(), /*latch=*/true);
     pub_.publish(msg_);
     ROS_INFO("%s: lockstep with the simulator (progress on %s)", msg_.node.c_str(), kTopic);
   }
