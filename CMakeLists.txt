@@ -7,6 +7,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Math functions never set errno here: sin, cos and friends become pure, so the compiler hoists
+# them out of loops over points (Pose2D * point inside a loop: one sincos per pose, not per point).
+# Results are bit-identical; only errno (which nothing reads) is left alone.
+add_compile_options(-fno-math-errno)
 
 set(COOP_CATKIN_COMPONENTS
   roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs

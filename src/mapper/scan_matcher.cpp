@@ -60,30 +60,35 @@ LikelihoodField::LikelihoodField(const ScanMatcherOptions& options,
   distance_ = Grid<float>(geometry_, static_cast<float>(max_distance_m_));
   score_ = Grid<float>(geometry_, 0.0f);
   const double inv2s2 = 1.0 / (2.0 * options.score_sigma_m * options.score_sigma_m);
-  for (int y = 0; y < geometry_.height; ++y) {
+  const int width = geometry_.width, height = geometry_.height;
+  for (int y = 0; y < height; ++y) {
     const float* row = dist.ptr<float>(y);
-    for (int x = 0; x < geometry_.width; ++x) {
+    float* distance = distance_.cells.data() + static_cast<size_t>(y) * width;
+    float* score = score_.cells.data() + static_cast<size_t>(y) * width;
+    for (int x = 0; x < width; ++x) {
       const double d = std::min<double>(row[x] * res, max_distance_m_);
-      distance_.at(x, y) = static_cast<float>(d);
-      score_.at(x, y) = d >= max_distance_m_ ? 0.0f : static_cast<float>(std::exp(-d * d * inv2s2));
+      distance[x] = static_cast<float>(d);
+      score[x] = d >= max_distance_m_ ? 0.0f : static_cast<float>(std::exp(-d * d * inv2s2));
     }
   }
-  // coarse(x, y) = max of score over [x, x + k) x [y, y + k): separable sliding maxima.
+  // coarse(x, y) = max of score over [x, x + k) x [y, y + k): separable sliding maxima, each pass
+  // row by row (a row-wise max of whole rows, which the compiler vectorises).
   const int k = options.coarse_cells;
-  Grid<float> rows(geometry_, 0.0f);
-  for (int y = 0; y < geometry_.height; ++y)
-    for (int x = 0; x < geometry_.width; ++x) {
-      float m = 0.0f;
-      for (int i = x; i < std::min(x + k, geometry_.width); ++i) m = std::max(m, score_.at(i, y));
-      rows.at(x, y) = m;
+  Grid<float> rows = score_;
+  for (int y = 0; y < height; ++y) {
+    float* out = rows.cells.data() + static_cast<size_t>(y) * width;
+    const float* in = score_.cells.data() + static_cast<size_t>(y) * width;
+    for (int i = 1; i < k; ++i)
+      for (int x = 0; x + i < width; ++x) out[x] = std::max(out[x], in[x + i]);
+  }
+  coarse_ = rows;
+  for (int y = 0; y < height; ++y) {
+    float* out = coarse_.cells.data() + static_cast<size_t>(y) * width;
+    for (int j = y + 1; j < std::min(y + k, height); ++j) {
+      const float* in = rows.cells.data() + static_cast<size_t>(j) * width;
+      for (int x = 0; x < width; ++x) out[x] = std::max(out[x], in[x]);
     }
-  coarse_ = Grid<float>(geometry_, 0.0f);
-  for (int y = 0; y < geometry_.height; ++y)
-    for (int x = 0; x < geometry_.width; ++x) {
-      float m = 0.0f;
-      for (int j = y; j < std::min(y + k, geometry_.height); ++j) m = std::max(m, rows.at(x, j));
-      coarse_.at(x, y) = m;
-    }
+  }
 }
 
 double LikelihoodField::interpolateDistance(const Eigen::Vector2d& p,

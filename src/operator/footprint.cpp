@@ -20,12 +20,19 @@ double Footprint::OuterRadius() const {
 
 double DistanceToFootprint(const Footprint& footprint, const Pose2D& pose,
                            const Eigen::Vector2d& point) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  const double wx = point.x() - pose.x, wy = point.y() - pose.y;
-  const double lx = c * wx + s * wy - footprint.center_x_m;  // in the rectangle's frame
+  return PlacedFootprint(footprint, pose).distanceTo(point);
+}
+
+PlacedFootprint::PlacedFootprint(const Footprint& footprint, const Pose2D& pose)
+    : footprint_(footprint), pose_(pose), cos_(std::cos(pose.theta)), sin_(std::sin(pose.theta)) {}
+
+double PlacedFootprint::distanceTo(const Eigen::Vector2d& point) const {
+  const double c = cos_, s = sin_;
+  const double wx = point.x() - pose_.x, wy = point.y() - pose_.y;
+  const double lx = c * wx + s * wy - footprint_.center_x_m;  // in the rectangle's frame
   const double ly = -s * wx + c * wy;
-  const double dx = std::max(std::abs(lx) - 0.5 * footprint.length_m, 0.0);
-  const double dy = std::max(std::abs(ly) - 0.5 * footprint.width_m, 0.0);
+  const double dx = std::max(std::abs(lx) - 0.5 * footprint_.length_m, 0.0);
+  const double dy = std::max(std::abs(ly) - 0.5 * footprint_.width_m, 0.0);
   return std::hypot(dx, dy);
 }
 

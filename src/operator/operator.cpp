@@ -239,9 +239,9 @@ void Operator::NoCloserTimes(const std::vector<std::pair<Eigen::Vector2d, double
     const double dt = kStepM / (std::abs(arc.linear_mps) + std::abs(arc.angular_rps) * fp.OuterRadius());
     double free = arc.horizon_s;
     for (double t = dt; t <= horizon + 1e-9 && free == arc.horizon_s; t += dt) {
-      const Pose2D pose = IntegrateUnicycle(Pose2D(), arc.linear_mps, arc.angular_rps, t);
+      const PlacedFootprint placed(fp, IntegrateUnicycle(Pose2D(), arc.linear_mps, arc.angular_rps, t));
       for (const auto& [q, start_distance] : points)
-        if (DistanceToFootprint(fp, pose, q) < start_distance - kSlack) {
+        if (placed.distanceTo(q) < start_distance - kSlack) {
           free = t - dt;
           break;
         }
@@ -255,10 +255,11 @@ void Operator::LimitReversingToSeenGround(const Pose2D& robot_pose, const Pose2D
   // The robot stands on free ground, seen or not.
   const double cell = local_map_.geometry().resolution_m;
   const double outer = fp.OuterRadius();
+  const PlacedFootprint placed(fp, robot_pose);
   for (double dx = -outer; dx <= outer; dx += 0.5 * cell)
     for (double dy = -outer; dy <= outer; dy += 0.5 * cell) {
       const Eigen::Vector2d p = robot_pose * Eigen::Vector2d(dx, dy);
-      if (DistanceToFootprint(fp, robot_pose, p) <= 0.0) local_map_.MarkFreeIfUnknown(p);
+      if (placed.distanceTo(p) <= 0.0) local_map_.MarkFreeIfUnknown(p);
     }
   for (const Eigen::Vector2d& centre : local_map_.UnknownEdgeCentres(robot_pose.translation(), std::sqrt(2.0) * reach + outer)) {
     const Eigen::Vector2d q = to_robot * centre;

@@ -30,6 +30,19 @@ struct Footprint {
 double DistanceToFootprint(const Footprint& footprint, const Pose2D& pose,
                            const Eigen::Vector2d& point);
 
+// The same distance for many points against one placement of the footprint: the pose's sine and
+// cosine once, not per point (the operator's brute-force checks test hundreds of points per pose).
+class PlacedFootprint {
+ public:
+  PlacedFootprint(const Footprint& footprint, const Pose2D& pose);
+  double distanceTo(const Eigen::Vector2d& point) const;
+
+ private:
+  const Footprint& footprint_;
+  Pose2D pose_;
+  double cos_, sin_;
+};
+
 // The four corners of the footprint at `pose`, counter-clockwise starting front-left.
 std::array<Eigen::Vector2d, 4> FootprintCorners(const Footprint& footprint, const Pose2D& pose);
 
