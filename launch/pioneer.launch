@@ -34,6 +34,9 @@
   <!-- base:=sim only: the world the simulator stands in for. -->
   <arg name="world" default="hospital"/>
   <arg name="output" default="screen"/>
+  <!-- true: the robot's four nodes as nodelets of one process (team_manager for this robot): their
+       scans, maps and commands pass in-process, a lighter load on the robot's computer. -->
+  <arg name="single_process" default="false"/>
 
   <arg name="ns" value="robot_$(arg robot_id)"/>
 
@@ -58,7 +61,13 @@
     <arg name="explore" value="$(arg explore)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="single_process" value="$(arg single_process)"/>
   </include>
+  <node if="$(arg single_process)" pkg="coop_explore" type="team_manager" name="$(arg ns)_nodes"
+        output="$(arg output)" required="true">
+    <param name="first_robot" value="$(arg robot_id)"/>
+    <param name="robots" value="1"/>
+  </node>
 
   <group ns="$(arg ns)">
     <!-- RosAria: odometry on ~pose, velocity on ~cmd_vel; frames set to the contract's. -->
