@@ -98,10 +98,10 @@ std::optional<Config> LoadConfig(const ros::NodeHandle& pnh) {
     if (full.rfind(prefix, 0) != 0) continue;
     const std::string name = full.substr(prefix.size());
     if (name.find('/') == std::string::npos && !names.count(name))
-      ROS_WARN("navigator: parameter ~%s is not used by the navigator", name.c_str());
+      ROS_WARN("navigator %d: parameter ~%s is not used by the navigator", c.robot_id, name.c_str());
   }
   if (!errors.empty()) {
-    for (const std::string& e : errors) ROS_FATAL("navigator: bad parameter: %s", e.c_str());
+    for (const std::string& e : errors) ROS_FATAL("navigator %d: bad parameter: %s", c.robot_id, e.c_str());
     return std::nullopt;
   }
   return c;
@@ -146,9 +146,9 @@ class NavigatorNode {
     if (options_.explore_on_start) {
       std::string reason;
       if (!StartExploring(options_.strategy, 0.0, &reason))
-        ROS_ERROR("navigator: cannot start exploring: %s", reason.c_str());
+        ROS_ERROR("navigator %d: cannot start exploring: %s", config_.robot_id, reason.c_str());
     }
-    ROS_INFO("navigator: robot %d, frames %s -> %s, strategy %s", config_.robot_id,
+    ROS_INFO("navigator %d: frames %s -> %s, strategy %s", config_.robot_id,
              options_.map_frame.c_str(), options_.base_frame.c_str(), options_.strategy.c_str());
   }
 
@@ -159,14 +159,14 @@ class NavigatorNode {
   // ---- inputs ----
   void OnMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     if (!msg->header.frame_id.empty() && msg->header.frame_id != options_.map_frame) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: dropped a map in frame '%s' (expected '%s')",
+      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator %d: dropped a map in frame '%s' (expected '%s')", config_.robot_id,
                         msg->header.frame_id.c_str(), options_.map_frame.c_str());
       return;
     }
     std::string reason;
     const std::optional<OccupancyGrid> grid = FromOccupancyGridMsg(*msg, &reason);
     if (!grid) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: dropped a map: %s", reason.c_str());
+      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator %d: dropped a map: %s", config_.robot_id, reason.c_str());
       return;
     }
     // Robots' bodies seen by the teammates' lasers (at the starts, where they are now; this
@@ -184,7 +184,7 @@ class NavigatorNode {
     CostmapBuilder::UpdateStats stats;
     costmap_builder_.update(cleaned, &stats);
     costmap_changed_ = costmap_changed_ || stats.changed_cells > 0;
-    ROS_DEBUG("navigator: costmap %dx%d, %d cells changed, %d tiles, full %d", grid->geometry.width,
+    ROS_DEBUG("navigator %d: costmap %dx%d, %d cells changed, %d tiles, full %d", config_.robot_id, grid->geometry.width,
               grid->geometry.height, stats.changed_cells, stats.recomputed_tiles, stats.full_rebuild);
   }
 
@@ -193,7 +193,7 @@ class NavigatorNode {
     std::string reason;
     const std::optional<TeamMemberState> state = FromRobotStateMsg(*msg, &reason);
     if (!state) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: dropped a team state: %s", reason.c_str());
+      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator %d: dropped a team state: %s", config_.robot_id, reason.c_str());
       return;
     }
     auto it = team_.find(state->robot_id);
@@ -288,7 +288,7 @@ class NavigatorNode {
           tf_buffer_.lookupTransform(options_.map_frame, options_.base_frame, ros::Time(0));
       const double age = (ros::Time::now() - t.header.stamp).toSec();
       if (age > options_.pose_timeout_s && !t.header.stamp.isZero()) {
-        ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: pose %s -> %s is %.2f s old", options_.map_frame.c_str(),
+        ROS_WARN_THROTTLE(kWarnPeriodS, "navigator %d: pose %s -> %s is %.2f s old", config_.robot_id, options_.map_frame.c_str(),
                           options_.base_frame.c_str(), age);
         return std::nullopt;
       }
@@ -301,7 +301,7 @@ class NavigatorNode {
       if (!pose.isFinite()) return std::nullopt;
       return pose;
     } catch (const tf2::TransformException& e) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: no pose %s -> %s: %s", options_.map_frame.c_str(),
+      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator %d: no pose %s -> %s: %s", config_.robot_id, options_.map_frame.c_str(),
                         options_.base_frame.c_str(), e.what());
       return std::nullopt;
     }
@@ -338,7 +338,7 @@ class NavigatorNode {
       return false;
     }
     if (plan.goal_moved)
-      ROS_INFO("navigator: goal (%.2f, %.2f) moved to (%.2f, %.2f), the nearest reachable free cell",
+      ROS_INFO("navigator %d: goal (%.2f, %.2f) moved to (%.2f, %.2f), the nearest reachable free cell", config_.robot_id,
                goal.position.x(), goal.position.y(), plan.goal.x(), plan.goal.y());
     PublishPlan();
     return true;
@@ -354,7 +354,7 @@ class NavigatorNode {
     goal_source_ = GoalSource::kNone;
     mode_ = Mode::kIdle;
     SetStatus(succeeded ? coop_explore::RobotState::IDLE : coop_explore::RobotState::FAILED, reason);
-    if (!succeeded) ROS_WARN("navigator: goal aborted: %s", reason.c_str());
+    if (!succeeded) ROS_WARN("navigator %d: goal aborted: %s", config_.robot_id, reason.c_str());
     navigation_.cancel();
     PublishPlan();
   }
@@ -413,7 +413,7 @@ class NavigatorNode {
     std::string reason;
     const std::optional<NavigationGoal> goal = GoalInMap(*msg, &reason);
     if (!goal) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: dropped a move_base_simple goal: %s", reason.c_str());
+      ROS_WARN_THROTTLE(kWarnPeriodS, "navigator %d: dropped a move_base_simple goal: %s", config_.robot_id, reason.c_str());
       return;
     }
     BeginNavigationGoal(*goal, GoalSource::kTopic);
@@ -450,7 +450,7 @@ class NavigatorNode {
     exploration_target_.reset();
     mode_ = Mode::kExploring;
     SetStatus(coop_explore::RobotState::EXPLORING, "");
-    ROS_INFO("navigator: exploring with strategy %s", strategy_name.c_str());
+    ROS_INFO("navigator %d: exploring with strategy %s", config_.robot_id, strategy_name.c_str());
     return true;
   }
 
@@ -471,7 +471,7 @@ class NavigatorNode {
       else
         explore_server_.setAborted(ExploreResultMsg(status, reason), reason);
     }
-    ROS_INFO("navigator: exploration ended: %s %s",
+    ROS_INFO("navigator %d: exploration ended: %s %s", config_.robot_id,
              status == coop_explore::RobotState::FINISHED ? "FINISHED" : "FAILED", reason.c_str());
     exploration_.reset();
     exploration_target_.reset();
@@ -527,11 +527,11 @@ class NavigatorNode {
         NavigationGoal goal;
         goal.position = step.target;
         goal.yaw_rad = step.heading_rad;  // a look: turn on the spot
-        if (step.heading_rad) ROS_INFO("navigator: %s", step.reason.c_str());
+        if (step.heading_rad) ROS_INFO("navigator %d: %s", config_.robot_id, step.reason.c_str());
         exploration_target_ = step.target;
         std::string reason;
         if (!StartGoal(goal, &reason)) {
-          ROS_WARN_THROTTLE(kWarnPeriodS, "navigator: exploration target (%.2f, %.2f) failed: %s",
+          ROS_WARN_THROTTLE(kWarnPeriodS, "navigator %d: exploration target (%.2f, %.2f) failed: %s", config_.robot_id,
                             step.target.x(), step.target.y(), reason.c_str());
           exploration_->reportTargetFailed(step.target, now);
           exploration_target_.reset();
@@ -583,7 +583,7 @@ class NavigatorNode {
       carrot_ = step.carrot;
       if (step.path_changed) PublishPlan();
       if (!step.reason.empty() && step.status != NavigationStatus::kAborted)
-        ROS_INFO_THROTTLE(kWarnPeriodS, "navigator: %s", step.reason.c_str());
+        ROS_INFO_THROTTLE(kWarnPeriodS, "navigator %d: %s", config_.robot_id, step.reason.c_str());
       switch (step.status) {
         case NavigationStatus::kActive:
         case NavigationStatus::kRecovering:
@@ -597,7 +597,7 @@ class NavigatorNode {
           if (mode_ == Mode::kNavigating) {
             EndNavigationGoal(false, step.reason);
           } else if (mode_ == Mode::kExploring && exploration_target_) {
-            ROS_WARN("navigator: exploration target (%.2f, %.2f) aborted: %s", exploration_target_->x(),
+            ROS_WARN("navigator %d: exploration target (%.2f, %.2f) aborted: %s", config_.robot_id, exploration_target_->x(),
                      exploration_target_->y(), step.reason.c_str());
             exploration_->reportTargetFailed(*exploration_target_, now);
             exploration_target_.reset();
@@ -689,7 +689,7 @@ class NavigatorNode {
       // Resume: plan afresh so the progress watch does not count the pause.
       std::string reason;
       const NavigationGoal goal = navigation_.goal();
-      if (!StartGoal(goal, &reason)) ROS_WARN("navigator: cannot resume the goal: %s", reason.c_str());
+      if (!StartGoal(goal, &reason)) ROS_WARN("navigator %d: cannot resume the goal: %s", config_.robot_id, reason.c_str());
     }
     paused_ = req.data;
     res.success = true;

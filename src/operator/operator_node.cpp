@@ -83,7 +83,7 @@ class OperatorNode {
     std::string reason;
     const std::optional<DesiredMotion> desired = FromCommand(*msg, &reason);
     if (!desired) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a cmd: %s", reason.c_str());
+      ROS_WARN_THROTTLE(kWarnPeriodS, "operator %d: dropped a cmd: %s", robot_id_, reason.c_str());
       return;
     }
     desired_ = *desired;
@@ -96,7 +96,7 @@ class OperatorNode {
     std::string reason;
     const std::optional<Pose2D> pose = FromRobotStatePose(*msg, &reason);
     if (!pose) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a team state: %s", reason.c_str());
+      ROS_WARN_THROTTLE(kWarnPeriodS, "operator %d: dropped a team state: %s", robot_id_, reason.c_str());
       return;
     }
     teammates_.Add(static_cast<int>(msg->robot_id), *pose, msg->header.stamp.toSec());
@@ -112,7 +112,7 @@ class OperatorNode {
       reason = e.what();
     }
     if (!odom_from_map) {
-      ROS_DEBUG_THROTTLE(kWarnPeriodS, "operator: teammates ignored, no %s -> %s: %s", frames_.map.c_str(),
+      ROS_DEBUG_THROTTLE(kWarnPeriodS, "operator %d: teammates ignored, no %s -> %s: %s", robot_id_, frames_.map.c_str(),
                          frames_.odom.c_str(), reason.c_str());
       return {};
     }
@@ -159,7 +159,7 @@ class OperatorNode {
 
   // Drops the oldest pending scan (a throttled warning); in lockstep its work counts as done.
   void DropPending(const char* why) {
-    ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped the scan at %.3f s: %s",
+    ROS_WARN_THROTTLE(kWarnPeriodS, "operator %d: dropped the scan at %.3f s: %s", robot_id_,
                       pending_.front()->header.stamp.toSec(), why);
     progress_.Done("scan", SimProgressReporter::NextScan(*pending_.front()));
     pending_.pop_front();
@@ -169,7 +169,7 @@ class OperatorNode {
     const auto progress = progress_.DoneWhenReturning("scan", SimProgressReporter::NextScan(*msg));
     const ros::Time now = ros::Time::now();
     if (now < last_step_time_) {  // simulated time went backwards (a reset): start over
-      ROS_WARN("operator: time moved backwards, resetting the local map");
+      ROS_WARN("operator %d: time moved backwards, resetting the local map", robot_id_);
       core_->Reset();
       teammates_.Reset();
       buffer_.clear();
@@ -177,7 +177,7 @@ class OperatorNode {
     std::string reason;
     const std::optional<LaserScan2D> scan = FromLaserScan(*msg, &reason);
     if (!scan) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a scan: %s", reason.c_str());
+      ROS_WARN_THROTTLE(kWarnPeriodS, "operator %d: dropped a scan: %s", robot_id_, reason.c_str());
       return;
     }
     std::optional<Pose2D> sensor, robot;
@@ -192,17 +192,17 @@ class OperatorNode {
       reason = e.what();
     }
     if (!sensor || !robot) {
-      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: dropped a scan, no pose for it: %s", reason.c_str());
+      ROS_WARN_THROTTLE(kWarnPeriodS, "operator %d: dropped a scan, no pose for it: %s", robot_id_, reason.c_str());
       return;
     }
     const ScanInsertResult inserted = core_->AddScan(*scan, *sensor, robot->translation(), msg->header.stamp.toSec());
     if (inserted.invalid > 0)
-      ROS_WARN_THROTTLE(kWarnPeriodS, "operator: %d of %zu beams invalid (NaN, -inf, below range_min), dropped",
+      ROS_WARN_THROTTLE(kWarnPeriodS, "operator %d: %d of %zu beams invalid (NaN, -inf, below range_min), dropped", robot_id_,
                         inserted.invalid, msg->ranges.size());
     DesiredMotion desired = desired_;
     if (!have_command_ || (now - last_command_time_).toSec() > params_.node.cmd_timeout_s) {
       if (have_command_)
-        ROS_WARN_THROTTLE(kWarnPeriodS, "operator: no cmd for %.2f s, stopping",
+        ROS_WARN_THROTTLE(kWarnPeriodS, "operator %d: no cmd for %.2f s, stopping", robot_id_,
                           (now - last_command_time_).toSec());
       desired = DesiredMotion();
     }
@@ -223,7 +223,7 @@ class OperatorNode {
     } else if ((now - last_scan_time_).toSec() <= params_.node.scan_timeout_s) {
       return;
     }
-    ROS_WARN_THROTTLE(kWarnPeriodS, "operator: no usable scan for %.2f s, braking",
+    ROS_WARN_THROTTLE(kWarnPeriodS, "operator %d: no usable scan for %.2f s, braking", robot_id_,
                       last_scan_time_.isZero() ? (now - started_).toSec() : (now - last_scan_time_).toSec());
     last_step_time_ = now;
     Publish(core_->Brake(now.toSec()), now);
@@ -238,7 +238,7 @@ class OperatorNode {
 
   void PublishStuck(bool stuck) {
     if (stuck_published_ && stuck == stuck_) return;
-    if (stuck) ROS_WARN("operator: stuck, escaping");
+    if (stuck) ROS_WARN("operator %d: stuck, escaping", robot_id_);
     std_msgs::Bool msg;
     msg.data = stuck;
     stuck_pub_.publish(msg);
@@ -308,12 +308,12 @@ std::shared_ptr<void> CreateOperatorNode(ros::NodeHandle nh, ros::NodeHandle pnh
   OperatorParameters params;
   const std::vector<std::string> problems = ReadParameters(pnh, &params);
   if (!problems.empty()) {
-    for (const std::string& p : problems) ROS_FATAL("operator: parameter problem: %s", p.c_str());
-    ROS_FATAL("operator: refusing to start (%zu parameter problems)", problems.size());
+    for (const std::string& p : problems) ROS_FATAL("operator %d: parameter problem: %s", robot_id, p.c_str());
+    ROS_FATAL("operator %d: refusing to start (%zu parameter problems)", robot_id, problems.size());
     return nullptr;
   }
   auto core = std::make_unique<Operator>(params.core);
-  ROS_INFO("operator: robot %d, frames %s -> %s, %zu arcs, lookup of %zu entries", robot_id,
+  ROS_INFO("operator %d: frames %s -> %s, %zu arcs, lookup of %zu entries", robot_id,
            frames.odom.c_str(), frames.base.c_str(), core->arcTable().arcs().size(),
            core->arcTable().entryCount());
   return std::make_shared<OperatorNode>(nh, pnh.getNamespace(), params, frames, std::move(core), robot_id);
