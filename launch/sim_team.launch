@@ -36,6 +36,8 @@
   <!-- The robots' nodes as nodelets of one team_manager process (in-process messages, /clock and
        /tf once): several times faster than 4 processes per robot. false: one process per node. -->
   <arg name="single_process" default="true"/>
+  <!-- team_manager's thread pool; 0 = one per core. -->
+  <arg name="worker_threads" default="0"/>
   <arg name="with_simulator" default="true"/>
   <arg name="with_operator" default="true"/>
   <arg name="with_mapper" default="true"/>
@@ -84,6 +86,7 @@
   <node if="$(arg single_process)" pkg="coop_explore" type="team_manager" name="team_manager"
         required="$(arg required)" output="$(arg output)">
     <param name="robots" value="$(arg robots)"/>
+    <param name="num_worker_threads" value="$(arg worker_threads)"/>
     <!-- The nodes the with_* arguments leave in. -->
     <rosparam param="nodes" subst_value="true">$(eval (['operator'] if str(arg('with_operator')).lower() in ('true', '1') else []) + (['mapper'] if str(arg('with_mapper')).lower() in ('true', '1') else []) + (['navigator'] if str(arg('with_navigator')).lower() in ('true', '1') else []) + (['gateway'] if str(arg('with_gateway')).lower() in ('true', '1') else []))</rosparam>
   </node>
