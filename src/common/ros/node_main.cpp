@@ -1,4 +1,4 @@
-// The main() of a robot node's executable, built once per node (cmake: coop_add_node NODELET):
+// The main() of a robot node's executable, built once per node (cmake: coop_add_node FACTORY):
 // COOP_NODE_NAME is the default node name, COOP_NODE_FACTORY the node's factory in namespace
 // coop_explore (include/coop_explore/common/ros/node_runner.h); the node itself lives in its
 // library, which is also its nodelet plugin.

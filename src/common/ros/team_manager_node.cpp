@@ -7,6 +7,7 @@
 // processes. A nodelet that refuses to start (bad parameters) ends the process with exit code 1.
 // The loader's ROS API (~load_nodelet, ~unload_nodelet, ~list) is up, so more nodelets can join,
 // and ~num_worker_threads (default: one per core) sets the thread pool.
+#include <algorithm>
 #include <cctype>
 #include <string>
 #include <vector>
@@ -15,6 +16,9 @@
 #include <ros/ros.h>
 
 namespace {
+
+// The robot nodes a team_manager loads (each has a nodelet in nodelet_plugins.xml).
+const std::vector<std::string> kRobotNodes = {"operator", "mapper", "navigator", "gateway"};
 
 // "navigator" -> "coop_explore/Navigator" (nodelet_plugins.xml).
 std::string NodeletType(const std::string& node) {
@@ -32,12 +36,12 @@ int main(int argc, char** argv) {
   pnh.param("first_robot", first_robot, 0);
   pnh.param("robots", robots, 0);
   std::vector<std::string> nodes;
-  if (!pnh.getParam("nodes", nodes)) nodes = {"operator", "mapper", "navigator", "gateway"};
+  if (!pnh.getParam("nodes", nodes)) nodes = kRobotNodes;
   std::vector<std::string> problems;
   if (first_robot < 0) problems.push_back("~first_robot must be >= 0");
   if (robots < 1) problems.push_back("~robots must be >= 1");
   for (const std::string& node : nodes)
-    if (node != "operator" && node != "mapper" && node != "navigator" && node != "gateway")
+    if (std::find(kRobotNodes.begin(), kRobotNodes.end(), node) == kRobotNodes.end())
       problems.push_back("~nodes: unknown node '" + node + "' (operator, mapper, navigator, gateway)");
   if (!problems.empty()) {
     for (const std::string& p : problems) ROS_FATAL("team_manager: %s", p.c_str());

@@ -302,17 +302,12 @@ bool ExplorationLoop::startLook(double now_s, const Pose2D& pose, const Costmap&
   // line beside the robot when the unseen area is behind it, and their centre can lie ahead.)
   Eigen::Vector2d into_unknown = Eigen::Vector2d::Zero();
   int cells = 0;
-  static constexpr int kDx[4] = {1, -1, 0, 0};
-  static constexpr int kDy[4] = {0, 0, 1, -1};
   ForEachCellInDisk(g, pose.translation(), radius, [&](int cell) {
     if (!reachable[static_cast<size_t>(cell)] ||
         !IsFrontierCell(costmap, cell, options_.input.frontier_search.map_border_is_frontier))
       return;
     ++cells;
-    const int cx = g.cellX(cell), cy = g.cellY(cell);
-    for (int k = 0; k < 4; ++k)
-      if (g.contains(cx + kDx[k], cy + kDy[k]) && costmap.isUnknown(g.index(cx + kDx[k], cy + kDy[k])))
-        into_unknown += Eigen::Vector2d(kDx[k], kDy[k]);
+    into_unknown += DirectionToUnknown(costmap, cell);
   });
   if (cells == 0) return false;
   const double heading = into_unknown.norm() > 1e-9 ? std::atan2(into_unknown.y(), into_unknown.x())

@@ -17,12 +17,16 @@ std::vector<std::string> FrontierSearchOptions::Validate() const {
   return problems;
 }
 
+namespace {
+// The 4 neighbours of a cell: the frontier cell's definition.
+constexpr int kDx[4] = {1, -1, 0, 0};
+constexpr int kDy[4] = {0, 0, 1, -1};
+}  // namespace
+
 bool IsFrontierCell(const Costmap& costmap, int cell, bool map_border_is_frontier) {
   if (!costmap.isFree(cell)) return false;
   const GridGeometry& g = costmap.geometry;
   const int cx = g.cellX(cell), cy = g.cellY(cell);
-  static constexpr int kDx[4] = {1, -1, 0, 0};
-  static constexpr int kDy[4] = {0, 0, 1, -1};
   for (int k = 0; k < 4; ++k) {
     const int nx = cx + kDx[k], ny = cy + kDy[k];
     if (!g.contains(nx, ny)) {
@@ -32,6 +36,16 @@ bool IsFrontierCell(const Costmap& costmap, int cell, bool map_border_is_frontie
     if (costmap.isUnknown(g.index(nx, ny))) return true;
   }
   return false;
+}
+
+Eigen::Vector2d DirectionToUnknown(const Costmap& costmap, int cell) {
+  const GridGeometry& g = costmap.geometry;
+  const int cx = g.cellX(cell), cy = g.cellY(cell);
+  Eigen::Vector2d direction = Eigen::Vector2d::Zero();
+  for (int k = 0; k < 4; ++k)
+    if (g.contains(cx + kDx[k], cy + kDy[k]) && costmap.isUnknown(g.index(cx + kDx[k], cy + kDy[k])))
+      direction += Eigen::Vector2d(kDx[k], kDy[k]);
+  return direction;
 }
 
 namespace {

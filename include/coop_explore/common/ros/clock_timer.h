@@ -5,7 +5,7 @@
 // ros::Timer thread (TimerManager) wakes every 1 ms of wall time whether the clock moved or not:
 // about 0.025 cores per node on the 2-core machine, 0.5 cores for a 5-robot team of 20 nodes,
 // paid in wall time, so it is what limits a fast simulation. A ClockTimer is driven by /clock
-// instead. One subscription per process (ClockDispatcher, on the global callback queue) watches
+// instead. One subscription per process (clock_timer_detail::Dispatcher, on the global callback queue) watches
 // every ClockTimer's next expected time and, only when one is due, queues its callback on the
 // timer's own callback queue (its node's, or its nodelet's). So a tick of /clock costs one
 // callback per process, not one per timer: a simulated team in one process has some 45 timers

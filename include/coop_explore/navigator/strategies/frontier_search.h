@@ -65,6 +65,10 @@ std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResu
 // True if `cell` is a frontier cell by the rule above (the reachability test aside).
 bool IsFrontierCell(const Costmap& costmap, int cell, bool map_border_is_frontier);
 
+// The sum of the unit steps from `cell` to those of its 4 neighbours (inside the grid) that are
+// unknown: the direction from a frontier cell into the unknown (zero if none).
+Eigen::Vector2d DirectionToUnknown(const Costmap& costmap, int cell);
+
 }  // namespace coop_explore
 
 #endif  // COOP_EXPLORE_NAVIGATOR_STRATEGIES_FRONTIER_SEARCH_H_
