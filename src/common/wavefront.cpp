@@ -266,6 +266,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   const uint32_t* const diagonal = diagonal_cost_.data();
   const uint32_t max_cost = options.max_cost;
   const int stop_cell = options.stop_cell;
+  const std::function<bool(uint64_t)>& stop_before = options.stop_before;
   size_t pending = 0;
   std::vector<Entry>* const ring = ring_.data();
   uint32_t* const ring_size = ring_size_.data();
@@ -337,6 +338,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       passBounds(static_cast<uint64_t>(bucket) * kStraightStep);
       if (settle_remaining_ == 0) break;
     }
+    if (stop_before && stop_before(static_cast<uint64_t>(bucket) * kStraightStep)) break;
     const size_t slot = bucket & kRingMask;
     const size_t count = ring_size[slot];
     if (order != nullptr && count > 1) sortBucket(bucket * kStraightStep, ring[slot].data(), count);

@@ -4,7 +4,9 @@
 // strategy needs (own wave + frontier search + its extra waves), decide_ms = decide() on that
 // input, total_ms = both (what the exploration loop spends per decision), with one
 // StrategyWorkspace reused across the runs as the exploration loop reuses it; total_cpu_ms = the
-// process CPU time of the same (what it costs on one core, whatever else runs). Median of 5 runs.
+// process CPU time of the same (what it costs on one core, whatever else runs); for strategies
+// whose waves stop once the decision is certain (StrategyNeeds::until_decided),
+// full_waves_total_cpu_ms = the same decision from full waves. Median of 5 runs.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -204,13 +206,28 @@ int main() {
         total_ms.push_back(built + decided);
         cpu_ms.push_back(CpuMs() - c0);
       }
+      // The same decision with waves that run to their full extent (no branch and bound).
+      std::vector<double> full_cpu_ms;
+      StrategyNeeds full_needs = strategy->needs();
+      if (full_needs.until_decided) {
+        full_needs.until_decided = false;
+        for (int run = 0; run < kRuns; ++run) {
+          const double c0 = CpuMs();
+          const StrategyInput input = BuildStrategyInput(costmap, 0, poses[0], team, 0.0,
+                                                         full_needs, options, {}, &workspace);
+          if (strategy->decide(input).target_cell != decision.target_cell) return 1;
+          full_cpu_ms.push_back(CpuMs() - c0);
+        }
+      }
       static const char* kKinds[] = {"target", "wait", "finished", "failed"};
       std::printf("%s{\"name\": \"%s\", \"input_ms\": %.1f, \"decide_ms\": %.2f, "
-                  "\"total_ms\": %.1f, \"total_cpu_ms\": %.1f, \"decision\": \"%s\", "
-                  "\"target_cell\": %d}",
+                  "\"total_ms\": %.1f, \"total_cpu_ms\": %.1f, ",
                   first ? "" : ", ", name.c_str(), Median(input_ms), Median(decide_ms),
-                  Median(total_ms), Median(cpu_ms), kKinds[static_cast<int>(decision.kind)],
-                  decision.target_cell);
+                  Median(total_ms), Median(cpu_ms));
+      if (!full_cpu_ms.empty())
+        std::printf("\"full_waves_total_cpu_ms\": %.1f, ", Median(full_cpu_ms));
+      std::printf("\"decision\": \"%s\", \"target_cell\": %d}",
+                  kKinds[static_cast<int>(decision.kind)], decision.target_cell);
       first = false;
     }
     std::printf("]}");

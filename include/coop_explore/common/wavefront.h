@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -62,6 +63,12 @@ struct WavefrontOptions {
   // settle_bounds[k], so the stop above also counts a cell as done once the wave has settled
   // every cell of cost <= its bound without reaching it (its cost is then > the bound).
   std::vector<uint32_t> settle_bounds;
+  // Empty, or asked before the wave settles the cells of cost >= `bound` (a multiple of
+  // kStraightStep), when every cell of cost < bound is settled: their result entries are final
+  // (cost, parent and, with several valid sources, label as the position in `sources` while the
+  // wave runs); those of other cells may be tentative (cost >= bound tells them). Returning true
+  // stops the wave there: for a caller that knows its answer early (branch and bound).
+  std::function<bool(uint64_t bound)> stop_before;
   // Remember each cell's parent (for ExtractPath); off saves memory and time.
   bool record_parents = true;
   // Fill WavefrontResult::order; off saves time (a sort per cost bucket).
@@ -70,10 +77,11 @@ struct WavefrontOptions {
   bool record_labels = true;
 };
 
-// After an early stop (stop_cell, settle_cells, max_cost) every cell whose cost is at most the
-// cost of the last cell the stop waited for (or max_cost; with settle_bounds: the largest
-// min(cost, bound) over the settle cells) is settled with its exact cost and label; cells a
-// little beyond may be settled too; all others read kUnreached / -1.
+// After an early stop (stop_cell, settle_cells, max_cost, stop_before) every cell whose cost is at
+// most the cost of the last cell the stop waited for (or max_cost; with settle_bounds: the largest
+// min(cost, bound) over the settle cells; with stop_before: every cell of cost < its bound) is
+// settled with its exact cost and label; cells a little beyond may be settled too; all others
+// read kUnreached / -1.
 struct WavefrontResult {
   GridGeometry geometry;
   std::vector<uint32_t> cost;   // kUnreached where no wave arrived

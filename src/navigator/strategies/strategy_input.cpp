@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <numeric>
 
 #include "coop_explore/navigator/strategies/strategy.h"
 
@@ -8,10 +10,13 @@ namespace {
 
 // A wave on the grid prepared in `wavefront` into *result: costs (and labels if asked) only.
 // `settle_bounds`: empty or one per settle cell (WavefrontOptions::settle_bounds).
+// `stop_before`: WavefrontOptions::stop_before.
 void Wave(Wavefront* wavefront, const std::vector<WavefrontSource>& sources,
           const std::vector<int>& settle_cells, uint32_t max_cost, WavefrontResult* result,
-          bool labels = false, const std::vector<uint32_t>& settle_bounds = {}) {
+          bool labels = false, const std::vector<uint32_t>& settle_bounds = {},
+          std::function<bool(uint64_t)> stop_before = {}) {
   WavefrontOptions options;
+  options.stop_before = std::move(stop_before);
   options.record_parents = false;
   options.record_order = false;
   options.record_labels = labels;
@@ -160,6 +165,11 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     frontier_cells.insert(frontier_cells.end(), f.cells.begin(), f.cells.end());
   WavefrontResult& other = ws.other;
 
+  // Whether a teammate's wave claims a frontier cell from this robot: it arrives cheaper, or at
+  // the same cost with the smaller robot id (MultiWave's owner, MinPos's "closer").
+  const auto claims = [robot_id](uint32_t theirs, uint32_t mine, int their_id) {
+    return theirs < mine || (theirs == mine && their_id < robot_id);
+  };
   if (needs.multiwave) {
     // Sources by robot id, so every robot of the team computes the same partition (equal travel:
     // the smaller id). A WAITING teammate claims no region: it pursues no frontier, and if it
@@ -180,14 +190,39 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     if (!robots.empty()) {
       std::vector<WavefrontSource> sources;
       for (const auto& [id, cell] : robots) sources.push_back({cell, id, 0});
-      Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other, sources.size() > 1,
-           in.own_cost);
+      const bool multi = sources.size() > 1;
+      std::function<bool(uint64_t)> stop_before;
+      std::vector<int> by_own_cost;  // flattened cells in the order MultiWave's choice tries them
+      size_t next = 0;
+      if (needs.until_decided) {
+        by_own_cost.resize(frontier_cells.size());
+        std::iota(by_own_cost.begin(), by_own_cost.end(), 0);
+        std::sort(by_own_cost.begin(), by_own_cost.end(), [&](int a, int b) {
+          return in.own_cost[a] != in.own_cost[b] ? in.own_cost[a] < in.own_cost[b]
+                                                  : frontier_cells[a] < frontier_cells[b];
+        });
+        // Once every cell cheaper than `bound` is settled, a frontier cell of own cost below it
+        // that no teammate claims is this robot's: the first such cell is MultiWave's choice.
+        stop_before = [&](uint64_t bound) {
+          for (; next < by_own_cost.size() && in.own_cost[by_own_cost[next]] < bound; ++next) {
+            const size_t j = static_cast<size_t>(by_own_cost[next]);
+            const size_t cell = static_cast<size_t>(frontier_cells[j]);
+            const uint32_t theirs = other.cost[cell], mine = in.own_cost[j];
+            if (theirs > mine) return true;  // unreached or tentative: beyond `bound` > mine
+            const int owner = sources[multi ? static_cast<size_t>(other.label[cell]) : 0].label;
+            if (!claims(theirs, mine, owner)) return true;
+          }
+          return false;
+        };
+      }
+      Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other, multi, in.own_cost,
+           std::move(stop_before));
       for (int j = 0; j < in.frontier_cell_count; ++j) {
         const size_t cell = static_cast<size_t>(frontier_cells[static_cast<size_t>(j)]);
         const uint32_t theirs = other.cost[cell], mine = in.own_cost[static_cast<size_t>(j)];
-        if (theirs == kUnreached || theirs > mine) continue;
-        const int owner = sources.size() > 1 ? other.label[cell] : sources.front().label;
-        if (theirs < mine || owner < robot_id) in.multiwave_owner[static_cast<size_t>(j)] = owner;
+        if (theirs == kUnreached) continue;
+        const int owner = multi ? other.label[cell] : sources.front().label;
+        if (claims(theirs, mine, owner)) in.multiwave_owner[static_cast<size_t>(j)] = owner;
       }
     }
   }
@@ -203,7 +238,53 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       bound = std::max(bound, f.travel_cost);
       cell_bounds.insert(cell_bounds.end(), f.cells.size(), f.travel_cost);
     }
-    for (size_t i = 0; i < team.size(); ++i) {
+    bool decided = false;
+    if (needs.until_decided) {
+      // First one wave of the whole team (sources by robot id: equal cost, the smaller id): a
+      // frontier none of its cells is claimed at has rank 0. If one exists, the first (in
+      // frontier order) is MinPos's choice, and the wave stops as soon as it is known; each
+      // cell the wave settled gives the exact cost of the member that claims it. In a lock (no
+      // rank 0) this wave is wasted, so it gives up at half the largest travel cost: at most
+      // about a quarter of one member's wave more than the exact waves below cost alone.
+      std::vector<WavefrontSource> sources;
+      for (size_t i = 0; i < team.size(); ++i)
+        if (team_cells[i] >= 0) sources.push_back({team_cells[i], static_cast<int>(i), 0});
+      std::stable_sort(sources.begin(), sources.end(), [&](const auto& a, const auto& b) {
+        return team[static_cast<size_t>(a.label)].robot_id < team[static_cast<size_t>(b.label)].robot_id;
+      });
+      const bool multi = sources.size() > 1;
+      size_t next = 0;
+      const uint64_t give_up = bound / 2 + 1;
+      const auto stop_before = [&](uint64_t at) {
+        for (; next < in.frontiers.size() && in.frontiers[next].travel_cost < at; ++next) {
+          const Frontier& f = in.frontiers[next];
+          bool claimed = false;
+          for (const int cell : f.cells) {
+            const uint32_t theirs = other.cost[static_cast<size_t>(cell)];
+            if (theirs > f.travel_cost) continue;  // unreached or tentative: beyond `at`
+            const size_t member = static_cast<size_t>(
+                sources[multi ? static_cast<size_t>(other.label[static_cast<size_t>(cell)]) : 0].label);
+            if (claims(theirs, f.travel_cost, team[member].robot_id)) {
+              claimed = true;
+              break;
+            }
+          }
+          if (!claimed) return decided = true;
+        }
+        return at > give_up;
+      };
+      if (!sources.empty())
+        Wave(&ws.wavefront, sources, frontier_cells, bound, &other, true, cell_bounds, stop_before);
+      if (decided) {
+        in.team_cost.assign(team.size(), unreached);
+        for (size_t j = 0; j < frontier_cells.size(); ++j) {
+          const size_t cell = static_cast<size_t>(frontier_cells[j]);
+          if (other.cost[cell] != kUnreached)
+            in.team_cost[static_cast<size_t>(other.label[cell])][j] = other.cost[cell];
+        }
+      }
+    }
+    for (size_t i = 0; i < team.size() && !decided; ++i) {
       if (team_cells[i] < 0) {
         in.team_cost.push_back(unreached);
         continue;

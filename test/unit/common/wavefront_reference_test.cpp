@@ -211,7 +211,7 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
   std::mt19937 rng(12);
   Wavefront wavefront;
   WavefrontResult r;
-  int cut_by_bounds = 0;
+  int cut_by_bounds = 0, stopped_by_check = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const GridGeometry g = RandomGeometry(rng);
     const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
@@ -267,8 +267,39 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
                                        ref.cost.begin(), ref.cost.end(),
                                        [](uint32_t c) { return c != kUnreached; }));
     }
+
+    // stop_before: asked at increasing multiples of kStraightStep, with every cell cheaper than
+    // the bound already final; stopping at a bound leaves every cell cheaper than it exact.
+    WavefrontOptions asked;
+    asked.record_parents = trial % 2 == 1;
+    const uint64_t stop_at = std::uniform_int_distribution<uint32_t>(0, 30000)(rng);
+    const auto valid_sources = std::count_if(sources.begin(), sources.end(), [&](const auto& s) {
+      return s.cell >= 0 && s.cell < g.size() && penalty[static_cast<size_t>(s.cell)] != kBlocked;
+    });
+    uint64_t last = 0, stopped_at = 0;
+    int calls = 0;
+    asked.stop_before = [&](uint64_t bound) {
+      EXPECT_EQ(bound % kStraightStep, 0u) << what;
+      EXPECT_TRUE(calls == 0 || bound > last) << what;
+      for (int i = 0; i < g.size(); ++i)
+        if (ref.cost[i] < bound) {
+          EXPECT_EQ(r.cost[i], ref.cost[i]) << what << " cell " << i;
+          if (valid_sources > 1)  // while running: the source's position in the list
+            EXPECT_EQ(sources[static_cast<size_t>(r.label[i])].label, ref.label[i]) << what;
+        }
+      last = bound;
+      ++calls;
+      stopped_at = bound;
+      return bound >= stop_at;
+    };
+    wavefront.compute(sources, asked, &r);
+    if (stopped_at >= stop_at && stopped_at > 0) {
+      ExpectEarlyStopExact(ref, r, static_cast<uint32_t>(stopped_at - 1), what + " stop_before");
+      stopped_by_check += 1;
+    }
   }
   EXPECT_GT(cut_by_bounds, 50);  // settle_bounds did stop waves early
+  EXPECT_GT(stopped_by_check, 50);  // stop_before did stop waves early
 }
 
 // recompute() into one result, wave after wave (early stops, labels, parents on and off, grids

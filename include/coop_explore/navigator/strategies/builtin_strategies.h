@@ -30,7 +30,7 @@ class NearestFrontierStrategy : public BuiltinStrategy {
 // lock (no frontier cell in the region, Figure 2) it falls back to the nearest frontier.
 class MultiWaveStrategy : public BuiltinStrategy {
  public:
-  StrategyNeeds needs() const override { return {true, false, false}; }
+  StrategyNeeds needs() const override { return {true, false, false, true}; }
   StrategyDecision decide(const StrategyInput& input) override;
   std::string name() const override { return "multiwave"; }
 };
@@ -39,7 +39,7 @@ class MultiWaveStrategy : public BuiltinStrategy {
 // falls into its region.
 class MultiWaveWaitStrategy : public BuiltinStrategy {
  public:
-  StrategyNeeds needs() const override { return {true, false, false}; }
+  StrategyNeeds needs() const override { return {true, false, false, true}; }
   StrategyDecision decide(const StrategyInput& input) override;
   std::string name() const override { return "multiwave_wait"; }
 };
@@ -50,7 +50,7 @@ class MultiWaveWaitStrategy : public BuiltinStrategy {
 // its own travel cost, then frontier order.
 class MinPosStrategy : public BuiltinStrategy {
  public:
-  StrategyNeeds needs() const override { return {false, true, false}; }
+  StrategyNeeds needs() const override { return {false, true, false, true}; }
   StrategyDecision decide(const StrategyInput& input) override;
   std::string name() const override { return "minpos"; }
 };

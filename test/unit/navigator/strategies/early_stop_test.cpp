@@ -58,22 +58,43 @@ StrategyInput WithFullWaves(StrategyInput in, const StrategyNeeds& needs,
   return in;
 }
 
+// Trial `trial`'s random costmap (sizes and densities vary with it) with penalties of a few
+// levels, so equal travel costs (ties between robots) stay common; *free_cells: its passable
+// cells, shuffled.
+Costmap TrialCostmap(int trial, std::mt19937* rng, std::vector<int>* free_cells) {
+  Costmap c = testing::RandomCostmap(15 + trial % 20, 12 + trial % 13,
+                                     0.55 + 0.4 * (trial % 5) / 4.0, rng);
+  for (uint16_t& p : c.penalty)
+    if (p != kBlocked) p = static_cast<uint16_t>((*rng)() % 4 == 0 ? 100 * ((*rng)() % 3) : 0);
+  free_cells->clear();
+  for (int i = 0; i < c.geometry.size(); ++i)
+    if (c.penalty[i] != kBlocked) free_cells->push_back(i);
+  std::shuffle(free_cells->begin(), free_cells->end(), *rng);
+  return c;
+}
+
+// Every named strategy decides the same on both inputs; returns how many were compared.
+int ExpectSameDecisions(const StrategyInput& early, const StrategyInput& full,
+                        const std::vector<std::string>& names, const std::string& what) {
+  for (const std::string& name : names) {
+    const auto strategy = testing::Configured(name);
+    const StrategyDecision a = strategy->decide(early), b = strategy->decide(full);
+    EXPECT_EQ(a.kind, b.kind) << what << " " << name;
+    EXPECT_EQ(a.target_cell, b.target_cell) << what << " " << name;
+    EXPECT_EQ(a.reason, b.reason) << what << " " << name;
+  }
+  return static_cast<int>(names.size());
+}
+
 TEST(EarlyStop, DecisionsAreThoseOfTheFullWaves) {
   std::mt19937 rng(21);
   const StrategyInputOptions options = testing::TestInputOptions();
   StrategyWorkspace workspace;  // reused across maps of different sizes, as the loop does
   int compared = 0, stopped_early = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const int width = 15 + trial % 20, height = 12 + trial % 13;
-    Costmap c = testing::RandomCostmap(width, height, 0.55 + 0.4 * (trial % 5) / 4.0, &rng);
-    // Penalties of a few levels, so equal travel costs (ties between robots) stay common.
-    for (uint16_t& p : c.penalty)
-      if (p != kBlocked) p = static_cast<uint16_t>(rng() % 4 == 0 ? 100 * (rng() % 3) : 0);
     std::vector<int> free_cells;
-    for (int i = 0; i < c.geometry.size(); ++i)
-      if (c.penalty[i] != kBlocked) free_cells.push_back(i);
+    const Costmap c = TrialCostmap(trial, &rng, &free_cells);
     if (free_cells.size() < 10) continue;
-    std::shuffle(free_cells.begin(), free_cells.end(), rng);
     std::vector<TeamMemberState> team;
     for (int r = 1; r <= 4; ++r) {
       const Eigen::Vector2d p = c.geometry.indexToWorld(free_cells[r]);
@@ -114,17 +135,88 @@ TEST(EarlyStop, DecisionsAreThoseOfTheFullWaves) {
     EXPECT_EQ(fresh.multiwave_owner, early.multiwave_owner) << what;
     EXPECT_EQ(fresh.team_cost, early.team_cost) << what;
     EXPECT_EQ(fresh.target_cost, early.target_cost) << what;
-    for (const std::string& name : BuiltinStrategyNames()) {
-      const auto strategy = testing::Configured(name);
-      const StrategyDecision a = strategy->decide(early), b = strategy->decide(full);
-      EXPECT_EQ(a.kind, b.kind) << what << " " << name;
-      EXPECT_EQ(a.target_cell, b.target_cell) << what << " " << name;
-      EXPECT_EQ(a.reason, b.reason) << what << " " << name;
-      ++compared;
-    }
+    compared += ExpectSameDecisions(early, full, BuiltinStrategyNames(), what);
   }
   EXPECT_GT(compared, 200);
   EXPECT_GT(stopped_early, 0);  // the bounds did cut some team waves short
+}
+
+// With needs.until_decided the MultiWave and the team waves also stop once the built-in rule's
+// answer is certain: the decisions are those of the full waves, and the arrays hold what
+// StrategyNeeds::until_decided promises.
+TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
+  std::mt19937 rng(22);
+  const StrategyInputOptions options = testing::TestInputOptions();
+  StrategyWorkspace workspace;
+  int compared = 0, owners_cut = 0, ranks_cut = 0, locks = 0, rank_zero = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    std::vector<int> free_cells;
+    const Costmap c = TrialCostmap(trial, &rng, &free_cells);
+    if (free_cells.size() < 10) continue;
+    std::vector<int> member_cells(free_cells.begin() + 1, free_cells.begin() + 5);
+    const int x = c.geometry.cellX(free_cells[0]), y = c.geometry.cellY(free_cells[0]);
+    const bool boxed_in = trial % 3 == 0 && x > 0 && y > 0 && x + 1 < c.geometry.width &&
+                          y + 1 < c.geometry.height;
+    if (boxed_in)  // members on the 4 axis neighbours are closer to every other cell: a lock
+      member_cells = {c.geometry.index(x + 1, y), c.geometry.index(x - 1, y),
+                      c.geometry.index(x, y + 1), c.geometry.index(x, y - 1)};
+    std::vector<TeamMemberState> team;
+    for (int r = 0; r < (boxed_in ? 4 : 1 + trial % 4); ++r) {  // ids around the own id 2
+      const Eigen::Vector2d p = c.geometry.indexToWorld(member_cells[r]);
+      team.push_back(Member(r < 2 ? r : r + 1, {p.x(), p.y(), 0.0}));
+    }
+    const Eigen::Vector2d own = c.geometry.indexToWorld(free_cells[0]);
+    const Pose2D pose{own.x(), own.y(), 0.0};
+    const StrategyInput full =
+        BuildStrategyInput(c, 2, pose, team, 0.0, {true, true, false, false}, options);
+    const StrategyInput early =
+        BuildStrategyInput(c, 2, pose, team, 0.0, {true, true, false, true}, options, {}, &workspace);
+    if (full.frontiers.empty()) continue;
+    const std::string what = "trial " + std::to_string(trial);
+    ASSERT_EQ(early.frontier_cell_count, full.frontier_cell_count) << what;
+    compared += ExpectSameDecisions(early, full, {"multiwave", "multiwave_wait", "minpos"}, what);
+    // Owners: exact up to the own cost of the chosen cell; beyond, the true owner or this robot.
+    const auto mine = [&](const StrategyInput& in, int j) { return in.multiwave_owner[j] == 2; };
+    int chosen = -1;
+    for (int j = 0; j < full.frontier_cell_count; ++j)
+      if (mine(full, j) && (chosen < 0 || full.own_cost[j] < full.own_cost[chosen] ||
+                            (full.own_cost[j] == full.own_cost[chosen] &&
+                             full.cellAt(j) < full.cellAt(chosen))))
+        chosen = j;
+    locks += chosen < 0;
+    for (int j = 0; j < full.frontier_cell_count; ++j) {
+      if (chosen < 0 || full.own_cost[j] <= full.own_cost[chosen]) {
+        EXPECT_EQ(early.multiwave_owner[j], full.multiwave_owner[j]) << what << " cell " << j;
+      } else {
+        EXPECT_TRUE(early.multiwave_owner[j] == full.multiwave_owner[j] || mine(early, j)) << what;
+        owners_cut += early.multiwave_owner[j] != full.multiwave_owner[j];
+      }
+    }
+    // Ranks: exact (0) at the first rank-0 frontier, >= 1 before it, lower bounds after it.
+    const std::vector<int> exact = MinPosRanks(full), bounded = MinPosRanks(early);
+    const size_t first_zero = static_cast<size_t>(
+        std::find(exact.begin(), exact.end(), 0) - exact.begin());
+    rank_zero += first_zero < exact.size();
+    for (size_t f = 0; f < exact.size(); ++f) {
+      if (first_zero == exact.size()) {
+        EXPECT_EQ(bounded[f], exact[f]) << what;  // no rank 0: the exact team waves ran
+      } else if (f < first_zero) {
+        EXPECT_GE(bounded[f], 1) << what;
+        EXPECT_LE(bounded[f], exact[f]) << what;
+      } else if (f == first_zero) {
+        EXPECT_EQ(bounded[f], 0) << what;
+      } else {
+        EXPECT_LE(bounded[f], exact[f]) << what;
+      }
+      ranks_cut += bounded[f] != exact[f];
+    }
+  }
+  EXPECT_GT(compared, 200);
+  // Each case came up: the stops cut waves short, and locks and rank-0 frontiers both occurred.
+  EXPECT_GT(owners_cut, 0);
+  EXPECT_GT(ranks_cut, 0);
+  EXPECT_GT(locks, 0);
+  EXPECT_GT(rank_zero, 0);
 }
 
 }  // namespace
