@@ -528,6 +528,9 @@ class NavigatorNode {
         goal.position = step.target;
         goal.yaw_rad = step.heading_rad;  // a look: turn on the spot
         if (step.heading_rad) ROS_INFO("navigator %d: %s", config_.robot_id, step.reason.c_str());
+        else if (step.kind == ExplorationStep::Kind::kNewTarget)
+          ROS_DEBUG("navigator %d: at (%.2f, %.2f), new target (%.2f, %.2f)", config_.robot_id, pose.x, pose.y,
+                    step.target.x(), step.target.y());
         exploration_target_ = step.target;
         std::string reason;
         if (!StartGoal(goal, &reason)) {
@@ -582,8 +585,7 @@ class NavigatorNode {
       const NavigationStep step = navigation_.update(now, *pose, costmap_builder_.costmap(), changed, OtherRobots(now));
       carrot_ = step.carrot;
       if (step.path_changed) PublishPlan();
-      if (!step.reason.empty() && step.status != NavigationStatus::kAborted)
-        ROS_INFO_THROTTLE(kWarnPeriodS, "navigator %d: %s", config_.robot_id, step.reason.c_str());
+      if (step.status != NavigationStatus::kAborted) LogNavigationReason(now, *pose, step.reason);
       switch (step.status) {
         case NavigationStatus::kActive:
         case NavigationStatus::kRecovering:
@@ -617,6 +619,19 @@ class NavigatorNode {
       feedback.base_position.pose = ToPoseMsg(*pose);
       move_base_server_.publishFeedback(feedback);
     }
+  }
+
+  // Logs what the navigation is doing when it changes, and a reason that persists every
+  // kWarnPeriodS, per robot: ROS_INFO_THROTTLE throttles per call site, and the five navigators
+  // of one team_manager process share it (one line per 5 s for the whole team).
+  void LogNavigationReason(double now_s, const Pose2D& pose, const std::string& reason) {
+    if (reason == logged_reason_ && now_s - logged_reason_s_ < kWarnPeriodS) return;
+    logged_reason_s_ = now_s;
+    if (reason.empty() && logged_reason_.empty()) return;
+    logged_reason_ = reason;
+    const Eigen::Vector2d& goal = navigation_.plannedGoal();
+    ROS_INFO("navigator %d: at (%.2f, %.2f), goal (%.2f, %.2f): %s", config_.robot_id, pose.x, pose.y, goal.x(),
+             goal.y(), reason.empty() ? "following the path" : reason.c_str());
   }
 
   void PublishCommand(const MotionCommand& command) {
@@ -728,6 +743,8 @@ class NavigatorNode {
   std::optional<Eigen::Vector2d> exploration_target_;
   double explore_start_s_ = 0.0, explore_timeout_s_ = 0.0, next_exploration_s_ = 0.0;
   int frontier_count_ = 0;
+  std::string logged_reason_;  // LogNavigationReason
+  double logged_reason_s_ = -1e9;
   SimProgressReporter progress_;
 };
 
