@@ -15,6 +15,7 @@ only_exploring_teammates: true # only EXPLORING / WAITING teammates claim fronti
 blacklist_duration_s: 30.0     # a failed target blocks frontier cells near it for this long
 blacklist_radius_m: 0.5        # ... within this radius of the failed target
 max_target_failures: 3         # failures at one place after which it stays blacklisted
+blacklist_failed_frontier: true  # a failed target also blocks the rest of its frontier for blacklist_duration_s (never for good)
 target_reached_m: 0.5          # a target this close ...
 target_reached_timeout_s: 10.0 # ... for this long that is still chosen counts as failed
 target_change_tolerance_m: 0.5 # a new target this close to the current one keeps the current one

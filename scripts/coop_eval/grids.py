@@ -67,18 +67,35 @@ class Sampler:
 
     Built once for the points (e.g. the centres of the ground truth's reachable cells); `sample`
     then costs one vectorised gather per source grid. Points outside a source grid read UNKNOWN.
+    The cell index of every point is kept per source geometry (origin, resolution, size), so a
+    map that arrives again with the same geometry (most of a robot's map updates) costs only the
+    gather.
     """
+
+    MAX_GEOMETRIES = 32  # kept indexes; beyond, the oldest is dropped
 
     def __init__(self, xs, ys):
         self.xs = np.asarray(xs, dtype=np.float64)
         self.ys = np.asarray(ys, dtype=np.float64)
+        self._indexes = {}
+
+    def _index(self, grid):
+        key = (grid.origin_x, grid.origin_y, grid.resolution_m, grid.width, grid.height)
+        index = self._indexes.get(key)
+        if index is None:
+            cols = np.floor((self.xs - grid.origin_x) / grid.resolution_m).astype(np.int64)
+            rows = np.floor((self.ys - grid.origin_y) / grid.resolution_m).astype(np.int64)
+            inside = (cols >= 0) & (rows >= 0) & (cols < grid.width) & (rows < grid.height)
+            index = (inside, rows[inside] * grid.width + cols[inside])
+            if len(self._indexes) >= self.MAX_GEOMETRIES:
+                del self._indexes[next(iter(self._indexes))]
+            self._indexes[key] = index
+        return index
 
     def sample(self, grid):
-        cols = np.floor((self.xs - grid.origin_x) / grid.resolution_m).astype(np.int64)
-        rows = np.floor((self.ys - grid.origin_y) / grid.resolution_m).astype(np.int64)
-        inside = (cols >= 0) & (rows >= 0) & (cols < grid.width) & (rows < grid.height)
+        inside, flat = self._index(grid)
         out = np.full(self.xs.shape, UNKNOWN, dtype=np.int8)
-        out[inside] = grid.data[rows[inside], cols[inside]]
+        out[inside] = grid.data.reshape(-1)[flat]
         return out
 
 

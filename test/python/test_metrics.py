@@ -77,6 +77,33 @@ class CoverageTest(unittest.TestCase):
         values = grids.resample(robot_map, g)
         self.assertAlmostEqual(metrics.coverage(values != grids.UNKNOWN, r.mask), 4 / 18)
 
+    def test_sampler_reads_each_maps_own_values_with_geometries_kept(self):
+        # Points on a 0.1 m lattice, sampled from maps that arrive again and again with the same
+        # geometry (new values), with other origins and sizes, and more geometries than are
+        # kept: every sample equals a per-point lookup of that map.
+        rng = np.random.RandomState(3)
+        xs = rng.uniform(-1.0, 3.0, 500)
+        ys = rng.uniform(-1.0, 2.0, 500)
+        sampler = grids.Sampler(xs, ys)
+
+        def lookup(m):
+            out = np.full(xs.shape, grids.UNKNOWN, dtype=np.int8)
+            for k, (x, y) in enumerate(zip(xs, ys)):
+                col, row = m.cell_of(x, y)
+                if m.contains(col, row):
+                    out[k] = m.data[row, col]
+            return out
+
+        geometries = [(0.0, 0.0, 20, 10), (-0.5, 0.25, 24, 12), (0.3, -0.7, 11, 30)]
+        geometries += [(0.01 * k, 0.0, 20, 10) for k in range(1, grids.Sampler.MAX_GEOMETRIES + 2)]
+        for round_ in range(3):
+            for ox, oy, w, h in geometries:
+                data = rng.choice([-1, 0, 100], size=(h, w)).astype(np.int8)
+                m = grids.Grid(data, 0.1, ox, oy)
+                np.testing.assert_array_equal(sampler.sample(m), lookup(m),
+                                              "round %d origin (%g, %g)" % (round_, ox, oy))
+        self.assertLessEqual(len(sampler._indexes), grids.Sampler.MAX_GEOMETRIES)
+
     def test_union_prefers_occupied(self):
         a = np.array([grids.FREE, grids.UNKNOWN, grids.FREE, grids.UNKNOWN], dtype=np.int8)
         b = np.array([grids.OCCUPIED, grids.FREE, grids.UNKNOWN, grids.UNKNOWN], dtype=np.int8)

@@ -88,6 +88,7 @@ ExplorationLoop::ExplorationLoop(const ExplorationLoopOptions& options,
 void ExplorationLoop::reset() {
   target_.reset();
   blacklist_.clear();
+  target_frontier_.clear();
   last_decision_s_.reset();
   decide_now_ = true;
   near_target_since_s_.reset();
@@ -108,7 +109,7 @@ std::vector<BlacklistedPoint> ExplorationLoop::blacklist(double now_s) const {
 
 void ExplorationLoop::addFailure(const Eigen::Vector2d& point, double now_s) {
   for (BlacklistEntry& e : blacklist_)
-    if ((e.point - point).norm() <= options_.blacklist_radius_m) {
+    if (e.target && (e.point - point).norm() <= options_.blacklist_radius_m) {
       // Only a retry after the entry expired counts towards permanence: failures in quick
       // succession (a teammate blocking the way) just extend the blacklisting.
       if (now_s >= e.until_s) ++e.failures;
@@ -122,6 +123,16 @@ void ExplorationLoop::addFailure(const Eigen::Vector2d& point, double now_s) {
                         1});
 }
 
+void ExplorationLoop::blockFor(const Eigen::Vector2d& point, double now_s) {
+  const double until = now_s + options_.blacklist_duration_s;
+  for (BlacklistEntry& e : blacklist_)
+    if (!e.target && (e.point - point).norm() <= 1e-9) {
+      e.until_s = std::max(e.until_s, until);
+      return;
+    }
+  blacklist_.push_back({point, until, 0, false});
+}
+
 void ExplorationLoop::reportTargetFailed(const Eigen::Vector2d& target, double now_s) {
   if (!target.allFinite()) return;
   if (look_ && (look_->position - target).norm() <= options_.blacklist_radius_m) {
@@ -132,7 +143,11 @@ void ExplorationLoop::reportTargetFailed(const Eigen::Vector2d& target, double n
     return;
   }
   addFailure(target, now_s);
-  if (target_ && (*target_ - target).norm() <= options_.blacklist_radius_m) target_.reset();
+  if (target_ && (*target_ - target).norm() <= options_.blacklist_radius_m) {
+    if (options_.blacklist_failed_frontier)
+      for (const Eigen::Vector2d& p : target_frontier_) blockFor(p, now_s);
+    target_.reset();
+  }
   near_target_since_s_.reset();
   decide_now_ = true;
 }
@@ -240,6 +255,19 @@ ExplorationStep ExplorationLoop::decideNow(double now_s, const Pose2D& pose,
         step.kind = ExplorationStep::Kind::kKeepTarget;
       } else {
         target_ = decision.target;
+        target_frontier_.clear();
+        if (decision.frontier_index >= 0 &&
+            static_cast<size_t>(decision.frontier_index) < step.frontiers.size()) {
+          // Greedy cover: each cell lies within blacklist_radius_m of a kept one.
+          const GridGeometry& g = costmap.geometry;
+          const double r = options_.blacklist_radius_m;
+          for (const int cell : step.frontiers[static_cast<size_t>(decision.frontier_index)].cells) {
+            const Eigen::Vector2d p = g.indexToWorld(cell);
+            if (std::none_of(target_frontier_.begin(), target_frontier_.end(),
+                             [&](const Eigen::Vector2d& q) { return (p - q).norm() <= r; }))
+              target_frontier_.push_back(p);
+          }
+        }
         near_target_since_s_.reset();
         step.kind = ExplorationStep::Kind::kNewTarget;
       }

@@ -41,6 +41,11 @@ struct ExplorationLoopOptions {
   double blacklist_duration_s = 30.0;
   double blacklist_radius_m = 0.5;
   int max_target_failures = 3;
+  // A target that failed (reportTargetFailed) also blocks the rest of its frontier for
+  // blacklist_duration_s (never for good): a robot that could not get there, e.g. behind a
+  // queue of teammates jammed in a corridor, goes elsewhere, not to the next cell of the same
+  // frontier behind the same queue.
+  bool blacklist_failed_frontier = true;
   // A target the robot has stayed within target_reached_m of for target_reached_timeout_s while
   // the strategy still chooses it (it stays a frontier: unobservable cells) counts as failed.
   double target_reached_m = 0.5;
@@ -112,6 +117,7 @@ class ExplorationLoop {
     Eigen::Vector2d point;
     double until_s;
     int failures;
+    bool target = true;  // a failed target (its failures count); else a part of its frontier
   };
   struct Look {
     Eigen::Vector2d position;
@@ -121,6 +127,8 @@ class ExplorationLoop {
     int cells;
   };
   void addFailure(const Eigen::Vector2d& point, double now_s);
+  // Blocks `point` for blacklist_duration_s without counting a failure there.
+  void blockFor(const Eigen::Vector2d& point, double now_s);
   // Starts a look (see ExplorationStep::heading_rad) if the robot has unseen frontier cells
   // under its own body and has not looked from here yet. Reads the reachable cells of the
   // decision just built in workspace_.
@@ -134,6 +142,8 @@ class ExplorationLoop {
   const ExplorationLoopOptions options_;
   std::unique_ptr<ExplorationStrategy> strategy_;
   std::optional<Eigen::Vector2d> target_;
+  // Points whose blacklist_radius_m discs cover the cells of target_'s frontier.
+  std::vector<Eigen::Vector2d> target_frontier_;
   std::vector<BlacklistEntry> blacklist_;
   std::optional<double> last_decision_s_;
   bool decide_now_ = true;
@@ -160,6 +170,7 @@ void VisitParameters(ExplorationLoopOptions& o, Visitor&& visit) {
   visit("blacklist_duration_s", o.blacklist_duration_s);
   visit("blacklist_radius_m", o.blacklist_radius_m);
   visit("max_target_failures", o.max_target_failures);
+  visit("blacklist_failed_frontier", o.blacklist_failed_frontier);
   visit("target_reached_m", o.target_reached_m);
   visit("target_reached_timeout_s", o.target_reached_timeout_s);
   visit("target_change_tolerance_m", o.target_change_tolerance_m);

@@ -84,6 +84,7 @@ TEST_F(ExplorationLoopTest, DecidesAgainWhenCloserThanTheGoalDistance) {
 TEST_F(ExplorationLoopTest, FailedTargetsAreBlacklistedUntilTheyFailTooOften) {
   options_.blacklist_duration_s = 20.0;
   options_.max_target_failures = 2;
+  options_.blacklist_failed_frontier = false;  // the failed places alone
   auto loop = Make("nearest_frontier");
   const Costmap c = MakeCostmap(Closed(kCorridor, 29));  // only the left frontier
   const Pose2D pose = PoseAt(c, 14, 1);
@@ -112,6 +113,38 @@ TEST_F(ExplorationLoopTest, FailedTargetsAreBlacklistedUntilTheyFailTooOften) {
   s = loop->update(21.4, pose, c, {});
   EXPECT_EQ(s.kind, Step::kFinished);
   EXPECT_NE(s.reason.find("blacklisted"), std::string::npos);
+}
+
+TEST_F(ExplorationLoopTest, AFailedTargetBlocksItsWholeFrontierForAWhile) {
+  options_.blacklist_duration_s = 20.0;
+  auto loop = Make("nearest_frontier");
+  const Costmap c = MakeCostmap(kCorridor);
+  const Pose2D pose = PoseAt(c, 14, 1);  // left frontier 13 m, right one 14 m away
+  ExplorationStep s = loop->update(0.0, pose, c, {});
+  ASSERT_EQ(s.kind, Step::kNewTarget);
+  ASSERT_LT(s.target.x(), 2.0);
+  loop->reportTargetFailed(s.target, 0.5);
+  // The left frontier's other cell, 1 m from the failed one (beyond the 0.5 m radius), is
+  // blocked too: the robot turns to the right frontier.
+  s = loop->update(0.6, pose, c, {});
+  ASSERT_EQ(s.kind, Step::kNewTarget);
+  EXPECT_GT(s.target.x(), 28.0);
+  EXPECT_EQ(loop->blacklist(0.6).size(), 3u);  // the failed cell, and each cell of its frontier
+  // Only for the blacklist duration: then the left frontier is the nearest again.
+  s = loop->update(21.0, pose, c, {});
+  ASSERT_EQ(s.kind, Step::kNewTarget);
+  EXPECT_LT(s.target.x(), 2.0);
+  // Failures there never make the rest of the frontier permanent: fail the same target more
+  // often than max_target_failures, each after expiry; its other cell still comes back.
+  for (int k = 0; k < 4; ++k) {
+    const double t = 21.0 + 25.0 * k;
+    s = loop->update(t, pose, c, {});
+    if (s.target.x() > 2.0) continue;
+    loop->reportTargetFailed(s.target, t + 0.1);
+  }
+  s = loop->update(200.0, pose, c, {});
+  ASSERT_EQ(s.kind, Step::kNewTarget);
+  EXPECT_LT(s.target.x(), 2.0);
 }
 
 TEST_F(ExplorationLoopTest, FailuresInQuickSuccessionDoNotBlacklistForever) {
