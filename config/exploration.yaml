@@ -24,7 +24,7 @@ finish_confirmation_s: 15.0    # no reachable frontier but unreachable ones (box
 snap_radius_m: 0.6             # a robot/target on a blocked (inflated) cell starts from the nearest passable cell within this
 
 # --- frontier search ---
-min_frontier_size_m: 0.3       # frontiers shorter than this are specks and ignored
+min_frontier_size_m: 0.3       # frontiers shorter than this are specks and ignored (their unreachable frontier cells count: a doorway into an unseen room is no speck)
 map_border_is_frontier: true   # free cells on the edge of the map count as frontier cells
 frontier_connectivity: 8       # 4 or 8: how frontier cells join into frontiers
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstring>
 
 namespace coop_explore {
@@ -138,6 +139,48 @@ std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResul
                         options);
 }
 
+namespace {
+
+// The 8 neighbours of a cell, the first 4 of them its 4-neighbours: how frontier cells join.
+constexpr int kJoinDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kJoinDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+
+// Whether the reachable frontier cells `cells` (one group of GroupFrontiers) belong to a
+// frontier at least min_frontier_size_m long when its unreachable frontier cells count too: the
+// free cells with an unknown neighbour that join them, reachable or not. A speck is a small
+// unknown patch; a few reachable cells of a long frontier are the way to a large unknown area
+// whose edge lies mostly in the inflation (a room seen through a door from the corridor: the
+// unseen cells right behind the door leave only a handful of reachable frontier cells in the
+// doorway, and the frontier along the room's seen part lies beyond the lethal band of the
+// jambs). The search stops once it has counted enough cells.
+bool PartOfLongFrontier(const Costmap& costmap, const std::vector<int>& cells,
+                        const FrontierSearchOptions& options) {
+  const GridGeometry& g = costmap.geometry;
+  const size_t needed =
+      static_cast<size_t>(std::ceil(options.min_frontier_size_m / g.resolution_m - 1e-9));
+  const int neighbours = options.connectivity == 4 ? 4 : 8;
+  std::vector<int> seen(cells.begin(), cells.end());  // few: the search stops at `needed`
+  std::vector<int> stack(cells.begin(), cells.end());
+  while (!stack.empty() && seen.size() < needed) {
+    const int cell = stack.back();
+    stack.pop_back();
+    const int cx = g.cellX(cell), cy = g.cellY(cell);
+    for (int k = 0; k < neighbours && seen.size() < needed; ++k) {
+      const int nx = cx + kJoinDx[k], ny = cy + kJoinDy[k];
+      if (!g.contains(nx, ny)) continue;
+      const int next = g.index(nx, ny);
+      if (std::find(seen.begin(), seen.end(), next) != seen.end() ||
+          !IsFrontierCell(costmap, next, options.map_border_is_frontier))
+        continue;
+      seen.push_back(next);
+      stack.push_back(next);
+    }
+  }
+  return seen.size() >= needed;
+}
+
+}  // namespace
+
 std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
                                      const std::vector<int>& candidates,
                                      const FrontierSearchOptions& options) {
@@ -153,8 +196,6 @@ std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResu
   };
 
   const int neighbours = options.connectivity == 4 ? 4 : 8;
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const auto by_cost = [&](int a, int b) {
     const uint32_t ca = from_robot.cost[static_cast<size_t>(a)];
     const uint32_t cb = from_robot.cost[static_cast<size_t>(b)];
@@ -175,7 +216,7 @@ std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResu
       f.cells.push_back(cell);
       const int cx = g.cellX(cell), cy = g.cellY(cell);
       for (int k = 0; k < neighbours; ++k) {
-        const int nx = cx + kDx[k], ny = cy + kDy[k];
+        const int nx = cx + kJoinDx[k], ny = cy + kJoinDy[k];
         if (!g.contains(nx, ny)) continue;
         const int next = g.index(nx, ny);
         const auto at = position(next);
@@ -185,7 +226,9 @@ std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResu
       }
     }
     f.size_m = static_cast<double>(f.cells.size()) * g.resolution_m;
-    if (f.size_m + 1e-9 < options.min_frontier_size_m) continue;
+    if (f.size_m + 1e-9 < options.min_frontier_size_m &&
+        !PartOfLongFrontier(costmap, f.cells, options))
+      continue;
     std::sort(f.cells.begin(), f.cells.end(), by_cost);
     f.closest_cell = f.cells.front();
     f.travel_cost = from_robot.cost[static_cast<size_t>(f.closest_cell)];

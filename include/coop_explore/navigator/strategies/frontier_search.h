@@ -13,7 +13,10 @@
 namespace coop_explore {
 
 struct FrontierSearchOptions {
-  // Frontiers with fewer cells than this length (cells * resolution) are specks and ignored.
+  // Frontiers shorter than this (cells * resolution) are specks and ignored. A frontier's
+  // length counts the unreachable frontier cells joined to its reachable ones too: a few
+  // reachable cells of a long frontier (a doorway into a room whose seen edge lies in the jambs'
+  // inflation) are the way to a large unknown area, not a speck.
   double min_frontier_size_m = 0.3;
   // Whether a free cell on the edge of the costmap counts as a frontier (the world goes on
   // beyond the mapped rectangle, so by default it does).
@@ -42,7 +45,8 @@ struct Frontier {
 // penalty). A frontier cell is a free cell of the costmap that the wave reached and that has an
 // unknown 4-neighbour (or lies on the grid border, if map_border_is_frontier). Frontier cells
 // are joined into frontiers with `connectivity`; frontiers shorter than min_frontier_size_m are
-// dropped. Returns the frontiers by increasing travel cost of their closest cell (ties: smaller
+// dropped, their length measured over the free cells with an unknown 4-neighbour (reachable or
+// not) joined to them with `connectivity`. Returns the frontiers by increasing travel cost of their closest cell (ties: smaller
 // cell index), each frontier's cells by increasing cost (ties: smaller index). `first` is set
 // to the running offset of the concatenated cells. Runs no search: it reads the wave.
 // Precondition (asserted): from_robot.geometry == costmap.geometry.

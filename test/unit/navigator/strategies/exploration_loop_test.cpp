@@ -198,6 +198,19 @@ TEST_F(ExplorationLoopTest, BoxedInItConfirmsBeforeFinishing) {
   EXPECT_EQ(loop->update(35.0, PoseAt(c, 1, 1), c, {}).kind, Step::kFinished);
 }
 
+TEST_F(ExplorationLoopTest, ADoorwayCellOfAnUnseenRoomIsATargetNotAFinish) {
+  // Hospital, MultiWave, all five robots FINISHED at 95.8 % coverage: of a room seen through its
+  // door only the doorway cells were reachable frontier cells (the rest of the room's frontier
+  // lay in the jambs' inflation), fewer than min_frontier_size_m, and were dropped as a speck.
+  options_.input.frontier_search = FrontierSearchOptions();  // the shipped 0.3 m
+  options_.finish_confirmation_s = 0.0;
+  // The doorway: one 0.1 m cell of a 1.0 m frontier.
+  const Costmap c = MakeCostmap(testing::kRoomBehindDoor, 0.1);
+  ExplorationStep s = Make("multiwave")->update(0.0, PoseAt(c, 1, 1), c, {});
+  ASSERT_EQ(s.kind, Step::kNewTarget) << s.reason;
+  EXPECT_TRUE(s.target.isApprox(At(c, 4, 2)));
+}
+
 TEST_F(ExplorationLoopTest, FailsOnlyAfterThePatience) {
   options_.failure_patience_s = 5.0;
   auto loop = Make("multiwave");

@@ -77,6 +77,24 @@ TEST(FrontierSearch, MinimumSizeAndConnectivity) {
   EXPECT_TRUE(FindFrontiers(c, wave, o).empty());
 }
 
+TEST(FrontierSearch, FewReachableCellsOfALongFrontierAreNoSpeck) {
+  const Costmap c = MakeCostmap(testing::kRoomBehindDoor);
+  const WavefrontResult wave = WaveFrom(c, 1, 1);
+  FrontierSearchOptions o = AllSizes();
+  // The whole frontier: the doorway, the two jamb cells beside the unseen cell, the room's row.
+  o.min_frontier_size_m = 10.0;
+  std::vector<Frontier> f = FindFrontiers(c, wave, o);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].cells, std::vector<int>{c.geometry.index(4, 2)});  // reachable cells only
+  EXPECT_EQ(f[0].closest_cell, c.geometry.index(4, 2));
+  EXPECT_NEAR(f[0].size_m, 1.0, 1e-12);
+  o.connectivity = 4;  // the doorway touches the rest only diagonally
+  EXPECT_TRUE(FindFrontiers(c, wave, o).empty());
+  o.connectivity = 8;
+  o.min_frontier_size_m = 10.5;  // longer than the whole frontier: a speck after all
+  EXPECT_TRUE(FindFrontiers(c, wave, o).empty());
+}
+
 TEST(FrontierSearch, MapBorderOption) {
   const Costmap c = MakeCostmap({"....",  //
                                  "....",  //

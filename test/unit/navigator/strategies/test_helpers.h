@@ -13,8 +13,9 @@ namespace coop_explore {
 namespace testing {
 
 // A costmap from rows of text, the first row at the top (largest y): '.' free, '#' occupied,
-// '?' unknown. Cells are `resolution_m` wide, origin (0, 0). Occupied and unknown cells are
-// blocked, free cells have penalty 0 (no inflation: tests state distances in cells).
+// '?' unknown, '-' free but lethal (inside an obstacle's inflation: blocked). Cells are
+// `resolution_m` wide, origin (0, 0). Occupied and unknown cells are blocked, '.' cells have
+// penalty 0 (no inflation unless drawn: tests state distances in cells).
 inline Costmap MakeCostmap(const std::vector<std::string>& rows, double resolution_m = 1.0) {
   Costmap c;
   c.geometry.resolution_m = resolution_m;
@@ -30,6 +31,8 @@ inline Costmap MakeCostmap(const std::vector<std::string>& rows, double resoluti
       if (ch == '.') {
         c.occupancy[i] = kFree;
         c.penalty[i] = 0;
+      } else if (ch == '-') {
+        c.occupancy[i] = kFree;
       } else if (ch == '#') {
         c.occupancy[i] = kOccupied;
       }
@@ -37,6 +40,19 @@ inline Costmap MakeCostmap(const std::vector<std::string>& rows, double resoluti
   }
   return c;
 }
+
+// A room seen from the corridor (bottom row) through a door: the cells right behind the door are
+// unseen, and the seen part of the room lies in the inflation of the door's jambs ('-'). Of the
+// room's long frontier (10 cells) only the doorway cell (4, 2) is reachable: the way into the
+// room, not a speck.
+inline const std::vector<std::string> kRoomBehindDoor = {
+    "#########",  //
+    "#???????#",  //
+    "#-------#",  //
+    "#---?---#",  //
+    "####.####",  //
+    "#.......#",  //
+    "#########"};
 
 // A random map: free with probability p_free, else half occupied / half unknown; a border of
 // unknown on the left edge so there is always something to explore.
