@@ -43,7 +43,9 @@ class MapperNode {
         odom_frame_(OdomFrame(robot_id)),
         base_frame_(BaseFrame(robot_id)),
         mapper_(std::move(mapper)),
-        tf_listener_(tf_buffer_),
+        // On the node's own queue, no thread of its own: nothing here waits for tf (scans wait in
+        // pending_scans_), and a team in one process saves a thread wakeup per tf message.
+        tf_listener_(tf_buffer_, nh_, /*spin_thread=*/false),
         progress_(nh_, name) {
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>(kMapTopic, 1, true);
     // Latched: a gateway that subscribes late still gets the last keyframe (it dedups by seq and

@@ -116,7 +116,9 @@ class NavigatorNode {
         options_(config.node),
         costmap_builder_(config.node.costmap),
         navigation_(config.node.navigation),
-        tf_listener_(tf_buffer_),
+        // On the node's own queue, no thread of its own (nothing here waits for tf), as the
+        // operator's: a team in one process saves a thread wakeup per tf message.
+        tf_listener_(tf_buffer_, nh_, /*spin_thread=*/false),
         move_base_server_(nh_, topics::kMoveBase, false),
         explore_server_(nh_, topics::kExplore, false),
         progress_(nh_, pnh_.getNamespace()) {
