@@ -62,7 +62,7 @@ weight_keep_right_oncoming: 1.0       # ... this weight while a moving obstacle 
 stuck_time_s: 3.0                     # asked to move, no progress this long: stuck
 progress_distance_m: 0.05             # progress means moving this far ...
 progress_angle_rad: 0.15              # ... or turning this much
-escape_time_s: 2.5                    # duration of the escape manoeuvre (backing off)
+escape_time_s: 2.5                    # duration of the escape manoeuvre (backing off, else the freest nearly straight arc ahead)
 escape_over_seen_ground_only: true    # the escape backs off only over ground the laser has seen
 
 # Node.

@@ -15,6 +15,9 @@ namespace {
 constexpr double kEpsilon = 1e-9;
 constexpr double kMovingRequest = 0.02;  // |velocity| or |turn| above this asks the robot to move
 const DesiredMotion kEscapeRequest{-0.5, 0.0, false};  // back off slowly
+// Where backing off is blocked, the escape drives ahead on an arc turning at most this fraction
+// of the turn limit (turning radius >= 1.9 m for a Pioneer: the rear hardly swings out).
+constexpr double kEscapeAheadMaxTurn = 0.25;
 constexpr double kEscapeSafetyBoost = 3.0;
 constexpr double kEscapeMinSlowFraction = 0.2;  // the escape backs off at a walking pace at least
 
@@ -452,38 +455,75 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     wanted = std::min(ideal, top_scale(a, 0.0)) * direction;
     weight_safety = 0.0;
   }
-  OperatorDecision best;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < static_cast<int>(arcs.size()); ++a) {
-    const Arc& arc = arcs[static_cast<size_t>(a)];
-    double lo, hi;
-    if (!ReachableScales(arc, dt, &lo, &hi)) continue;
-    const double top = top_scale(a, lo);
-    // ... must be reachable within the acceleration limits (braking included).
-    if (top < lo - kEpsilon) continue;
-    // Arcs are compared where they lead (the target scale), not by how far this one step gets:
-    // the acceleration window favours no direction then.
-    const Eigen::Vector2d direction(arc.velocity, arc.turn);
-    const double ideal = std::clamp(direction.dot(wanted) / direction.squaredNorm(), 0.0, 1.0);
-    const double target = std::min(ideal, top);
-    const double scale = std::clamp(target, lo, std::max(lo, std::min(hi, top)));
-    const double used = std::min(1.0, select_free_s_[static_cast<size_t>(a)] / arc.horizon_s);
-    double cost = options_.weight_closeness * (target * direction - wanted).squaredNorm() +
-                  weight_safety * target * (1.0 - used);
-    // Two robots dodging each other mirror-wise (one left, one right) stay in each other's way;
-    // a common rule (pass on the right) makes both dodge to their right.
-    if (!desired.stop_at_obstacles)
-      cost += (oncoming ? std::max(options_.weight_keep_right, options_.weight_keep_right_oncoming)
-                        : options_.weight_keep_right) *
-              target * std::max(0.0, target * arc.turn - desired.turn);
-    if (last_arc_ >= 0 && last_scale_ > 0.0)
-      cost += options_.weight_continuity *
-              std::abs(NormalizeAngle(arc.direction_rad - arcs[static_cast<size_t>(last_arc_)].direction_rad)) /
-              M_PI;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best.arc = a;
-      best.scale = scale;
+  // The arc that best trades closeness to `wanted`, unused lookahead and continuity (arc -1: none
+  // is admissible).
+  const auto select = [&](const Eigen::Vector2d& want, double safety_weight) {
+    OperatorDecision best;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < static_cast<int>(arcs.size()); ++a) {
+      const Arc& arc = arcs[static_cast<size_t>(a)];
+      double lo, hi;
+      if (!ReachableScales(arc, dt, &lo, &hi)) continue;
+      const double top = top_scale(a, lo);
+      // ... must be reachable within the acceleration limits (braking included).
+      if (top < lo - kEpsilon) continue;
+      // Arcs are compared where they lead (the target scale), not by how far this one step gets:
+      // the acceleration window favours no direction then.
+      const Eigen::Vector2d direction(arc.velocity, arc.turn);
+      const double ideal = std::clamp(direction.dot(want) / direction.squaredNorm(), 0.0, 1.0);
+      const double target = std::min(ideal, top);
+      const double scale = std::clamp(target, lo, std::max(lo, std::min(hi, top)));
+      const double used = std::min(1.0, select_free_s_[static_cast<size_t>(a)] / arc.horizon_s);
+      double cost = options_.weight_closeness * (target * direction - want).squaredNorm() +
+                    safety_weight * target * (1.0 - used);
+      // Two robots dodging each other mirror-wise (one left, one right) stay in each other's way;
+      // a common rule (pass on the right) makes both dodge to their right.
+      if (!desired.stop_at_obstacles)
+        cost += (oncoming ? std::max(options_.weight_keep_right, options_.weight_keep_right_oncoming)
+                          : options_.weight_keep_right) *
+                target * std::max(0.0, target * arc.turn - desired.turn);
+      if (last_arc_ >= 0 && last_scale_ > 0.0)
+        cost += options_.weight_continuity *
+                std::abs(NormalizeAngle(arc.direction_rad - arcs[static_cast<size_t>(last_arc_)].direction_rad)) /
+                M_PI;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best.arc = a;
+        best.scale = scale;
+      }
+    }
+    return best;
+  };
+  OperatorDecision best = select(wanted, weight_safety);
+  if (escaping && (best.arc < 0 || best.scale <= 0.0)) {
+    // Backing off is blocked (a wall or a teammate behind, unseen ground): the escape takes the
+    // freest nearly straight arc ahead, at the escape's pace. Otherwise a robot that cannot turn
+    // where it stands and cannot back off never gets out: the front robot of a queue in the
+    // hospital demo, to turn towards its path with the next robot against its side, stood still
+    // for 790 s.
+    const Eigen::Vector2d requested(Clamp1(request.velocity), Clamp1(request.turn));
+    int freest = -1;
+    double freest_cm = 0.0, freest_towards = -std::numeric_limits<double>::infinity();
+    for (int a = 0; a < static_cast<int>(arcs.size()); ++a) {
+      const Arc& arc = arcs[static_cast<size_t>(a)];
+      // Ahead and nearly straight only: such a footprint sweeps ground the laser sees. A
+      // sharper arc swings the rear out over ground it has not seen (repeated wall contacts
+      // in hospital runs when any arc that drives could escape).
+      if (arc.linear_mps <= 0.0 || std::abs(arc.turn) > kEscapeAheadMaxTurn) continue;
+      // Free distance (cm), ties to the arc nearest to the request.
+      const double free_cm = std::floor(100.0 * select_free_s_[static_cast<size_t>(a)] * std::abs(arc.linear_mps));
+      if (free_cm < 1.0) continue;
+      const double towards = Eigen::Vector2d(arc.velocity, arc.turn).normalized().dot(requested);
+      if (free_cm > freest_cm || (free_cm == freest_cm && towards > freest_towards)) {
+        freest = a;
+        freest_cm = free_cm;
+        freest_towards = towards;
+      }
+    }
+    if (freest >= 0) {
+      const Arc& arc = arcs[static_cast<size_t>(freest)];
+      const Eigen::Vector2d direction(arc.velocity, arc.turn);
+      best = select(std::abs(kEscapeRequest.velocity) / direction.norm() * direction, weight_safety);
     }
   }
   OperatorDecision decision;

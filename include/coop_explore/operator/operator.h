@@ -106,7 +106,8 @@ struct OperatorDecision {
 // considered. Obstacle cells already within the grown footprint (the robot got that close) only
 // forbid getting closer to them, so the robot can always move away. A robot asked to move that
 // makes no progress for stuck_time_s is stuck: it runs an escape manoeuvre (backing off, only
-// over ground its laser has seen with escape_over_seen_ground_only, or the freest arc), and stays
+// over ground its laser has seen with escape_over_seen_ground_only; where it cannot, the freest
+// nearly straight arc ahead), and stays
 // reported stuck until it makes progress again.
 //
 // Time is whatever clock the caller uses (seconds, non-decreasing). Not thread-safe.

@@ -344,6 +344,37 @@ TEST_F(OperatorTest, DoesNotTurnIntoATeammateBehindIt) {
   EXPECT_LT(turned_known, 0.5 * turned_blind);
 }
 
+// Standing in a slot that holds the rear half of the body (a door it drove into, its jambs 8 cm
+// off the sides, a teammate or a wall right behind), asked to turn on the spot towards a path
+// behind it: every turn swings a rear corner into a jamb, backing off is blocked, only straight
+// ahead is free. The escape takes the freest arc, forward, out of the slot, and then the robot
+// turns. With an escape that only backed off, it stood there for good (robot 1 of the hospital
+// demo in a door from 34 s to the end at 900 s; the front robot of a queue, which could not turn
+// with the next robot against its side, from 110 s to 900 s).
+TEST_F(OperatorTest, TheEscapeDrivesForwardWhenBackingOffIsBlocked) {
+  const std::vector<Segment> walls = {{{3.0, -3.0}, {3.0, 3.0}},        {{-0.05, 2.9}, {3.0, 2.9}},
+                                      {{-0.05, -2.9}, {3.0, -2.9}},     {{-0.9, 0.33}, {-0.05, 0.33}},
+                                      {{-0.9, -0.33}, {-0.05, -0.33}},  {{-0.43, -0.33}, {-0.43, 0.33}}};
+  // The laser looks ahead: the jambs and the wall behind are in the map from earlier scans.
+  for (const Segment& wall : walls)
+    for (double t = 0.0; t <= 1.0; t += 0.01) {
+      const Eigen::Vector2d p = wall.a + t * (wall.b - wall.a);
+      if (p.x() < 0.0) op_->mutableLocalMap()->MarkOccupied(p);
+    }
+  for (double x = -0.36; x <= 2.9; x += 0.02)
+    for (double y = -0.28; y <= 0.28; y += 0.02) op_->mutableLocalMap()->MarkFreeIfUnknown({x, y});
+  double max_escape_linear = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const OperatorDecision d = Drive({0.0, 1.0, false}, 1, &walls).back();
+    ASSERT_FALSE(TouchesMap(options_.arcs.footprint, base_.pose, op_->localMap(), 0.0))
+        << "step " << i << " at (" << base_.pose.x << ", " << base_.pose.y << ", " << base_.pose.theta << ")";
+    if (d.escaping) max_escape_linear = std::max(max_escape_linear, d.command.linear_mps);
+  }
+  EXPECT_GT(max_escape_linear, 0.05);
+  EXPECT_GT(base_.pose.x, 0.25);                                 // out of the slot
+  EXPECT_GT(std::abs(NormalizeAngle(base_.pose.theta)), 1.0);  // and turning
+}
+
 // The same box driving up, but it is a teammate whose state shows it standing still by now (it
 // inched forward in a queue, it turns on the spot): no margin, as for the static box. With a
 // velocity in its state, the margin again.
