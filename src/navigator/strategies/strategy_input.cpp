@@ -165,8 +165,8 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     frontier_cells.insert(frontier_cells.end(), f.cells.begin(), f.cells.end());
   WavefrontResult& other = ws.other;
 
-  // Whether a teammate's wave claims a frontier cell from this robot: it arrives cheaper, or at
-  // the same cost with the smaller robot id (MultiWave's owner, MinPos's "closer").
+  // Whether a teammate's wave claims a frontier cell from this robot in the MultiWave: it arrives
+  // cheaper, or at the same cost with the smaller robot id.
   const auto claims = [robot_id](uint32_t theirs, uint32_t mine, int their_id) {
     return theirs < mine || (theirs == mine && their_id < robot_id);
   };
@@ -238,53 +238,7 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       bound = std::max(bound, f.travel_cost);
       cell_bounds.insert(cell_bounds.end(), f.cells.size(), f.travel_cost);
     }
-    bool decided = false;
-    if (needs.until_decided) {
-      // First one wave of the whole team (sources by robot id: equal cost, the smaller id): a
-      // frontier none of its cells is claimed at has rank 0. If one exists, the first (in
-      // frontier order) is MinPos's choice, and the wave stops as soon as it is known; each
-      // cell the wave settled gives the exact cost of the member that claims it. In a lock (no
-      // rank 0) this wave is wasted, so it gives up at half the largest travel cost: at most
-      // about a quarter of one member's wave more than the exact waves below cost alone.
-      std::vector<WavefrontSource> sources;
-      for (size_t i = 0; i < team.size(); ++i)
-        if (team_cells[i] >= 0) sources.push_back({team_cells[i], static_cast<int>(i), 0});
-      std::stable_sort(sources.begin(), sources.end(), [&](const auto& a, const auto& b) {
-        return team[static_cast<size_t>(a.label)].robot_id < team[static_cast<size_t>(b.label)].robot_id;
-      });
-      const bool multi = sources.size() > 1;
-      size_t next = 0;
-      const uint64_t give_up = bound / 2 + 1;
-      const auto stop_before = [&](uint64_t at) {
-        for (; next < in.frontiers.size() && in.frontiers[next].travel_cost < at; ++next) {
-          const Frontier& f = in.frontiers[next];
-          bool claimed = false;
-          for (const int cell : f.cells) {
-            const uint32_t theirs = other.cost[static_cast<size_t>(cell)];
-            if (theirs > f.travel_cost) continue;  // unreached or tentative: beyond `at`
-            const size_t member = static_cast<size_t>(
-                sources[multi ? static_cast<size_t>(other.label[static_cast<size_t>(cell)]) : 0].label);
-            if (claims(theirs, f.travel_cost, team[member].robot_id)) {
-              claimed = true;
-              break;
-            }
-          }
-          if (!claimed) return decided = true;
-        }
-        return at > give_up;
-      };
-      if (!sources.empty())
-        Wave(&ws.wavefront, sources, frontier_cells, bound, &other, true, cell_bounds, stop_before);
-      if (decided) {
-        in.team_cost.assign(team.size(), unreached);
-        for (size_t j = 0; j < frontier_cells.size(); ++j) {
-          const size_t cell = static_cast<size_t>(frontier_cells[j]);
-          if (other.cost[cell] != kUnreached)
-            in.team_cost[static_cast<size_t>(other.label[cell])][j] = other.cost[cell];
-        }
-      }
-    }
-    for (size_t i = 0; i < team.size() && !decided; ++i) {
+    for (size_t i = 0; i < team.size(); ++i) {
       if (team_cells[i] < 0) {
         in.team_cost.push_back(unreached);
         continue;

@@ -50,7 +50,7 @@ class MultiWaveWaitStrategy : public BuiltinStrategy {
 // its own travel cost, then frontier order.
 class MinPosStrategy : public BuiltinStrategy {
  public:
-  StrategyNeeds needs() const override { return {false, true, false, true}; }
+  StrategyNeeds needs() const override { return {false, true, false}; }
   StrategyDecision decide(const StrategyInput& input) override;
   std::string name() const override { return "minpos"; }
 };

@@ -40,15 +40,10 @@ struct StrategyNeeds {
   bool multiwave = false;     // one wave, one labelled source per robot (MultiWave)
   bool team_waves = false;    // one wave per team member (MinPos)
   bool target_waves = false;  // one wave per shared target (global utility)
-  // The waves above may stop as soon as the built-in rule that reads them has its answer
-  // (branch and bound: the full waves would make the same decision):
-  // - multiwave: once the nearest frontier cell (least own cost, then smaller grid index) that
-  //   this robot owns is known; cells of greater own cost may then read this robot as owner;
-  // - team_waves: once the first frontier (in `frontiers` order) that no team member is at least
-  //   as close to (rank 0) is known, if it lies within half the largest frontier travel cost;
-  //   MinPosRanks are then exact for that frontier (0), >= 1 for the frontiers before it and
-  //   lower bounds for those after it (otherwise exact).
-  // Off (the default, e.g. for plugins): every array below is complete as documented.
+  // The MultiWave may stop as soon as MultiWave's rule has its answer (branch and bound: the
+  // full wave would make the same decision): once the nearest frontier cell (least own cost,
+  // then smaller grid index) that this robot owns is known; cells of greater own cost may then
+  // read this robot as owner. Off (the default, e.g. for plugins): multiwave_owner is complete.
   bool until_decided = false;
 };
 

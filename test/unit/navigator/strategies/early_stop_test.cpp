@@ -141,14 +141,14 @@ TEST(EarlyStop, DecisionsAreThoseOfTheFullWaves) {
   EXPECT_GT(stopped_early, 0);  // the bounds did cut some team waves short
 }
 
-// With needs.until_decided the MultiWave and the team waves also stop once the built-in rule's
-// answer is certain: the decisions are those of the full waves, and the arrays hold what
-// StrategyNeeds::until_decided promises.
+// With needs.until_decided the MultiWave also stops once MultiWave's answer is certain: the
+// decisions are those of the full waves, and the arrays hold what StrategyNeeds::until_decided
+// promises.
 TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
   std::mt19937 rng(22);
   const StrategyInputOptions options = testing::TestInputOptions();
   StrategyWorkspace workspace;
-  int compared = 0, owners_cut = 0, ranks_cut = 0, locks = 0, rank_zero = 0;
+  int compared = 0, owners_cut = 0, locks = 0;
   for (int trial = 0; trial < 120; ++trial) {
     std::vector<int> free_cells;
     const Costmap c = TrialCostmap(trial, &rng, &free_cells);
@@ -192,31 +192,13 @@ TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
         owners_cut += early.multiwave_owner[j] != full.multiwave_owner[j];
       }
     }
-    // Ranks: exact (0) at the first rank-0 frontier, >= 1 before it, lower bounds after it.
-    const std::vector<int> exact = MinPosRanks(full), bounded = MinPosRanks(early);
-    const size_t first_zero = static_cast<size_t>(
-        std::find(exact.begin(), exact.end(), 0) - exact.begin());
-    rank_zero += first_zero < exact.size();
-    for (size_t f = 0; f < exact.size(); ++f) {
-      if (first_zero == exact.size()) {
-        EXPECT_EQ(bounded[f], exact[f]) << what;  // no rank 0: the exact team waves ran
-      } else if (f < first_zero) {
-        EXPECT_GE(bounded[f], 1) << what;
-        EXPECT_LE(bounded[f], exact[f]) << what;
-      } else if (f == first_zero) {
-        EXPECT_EQ(bounded[f], 0) << what;
-      } else {
-        EXPECT_LE(bounded[f], exact[f]) << what;
-      }
-      ranks_cut += bounded[f] != exact[f];
-    }
+    // The team waves do not stop at the decision: MinPos's ranks stay exact.
+    EXPECT_EQ(MinPosRanks(early), MinPosRanks(full)) << what;
   }
   EXPECT_GT(compared, 200);
-  // Each case came up: the stops cut waves short, and locks and rank-0 frontiers both occurred.
+  // Both cases came up: the stop cut waves short, and locks occurred.
   EXPECT_GT(owners_cut, 0);
-  EXPECT_GT(ranks_cut, 0);
   EXPECT_GT(locks, 0);
-  EXPECT_GT(rank_zero, 0);
 }
 
 }  // namespace
