@@ -29,10 +29,10 @@ replan_period_s: 2.0           # replan the active goal this often (and at once 
 blocked_check_distance_m: 3.0  # after a map update, the path this far ahead is checked for blocked cells
 progress_timeout_s: 15.0       # no progress for this long starts a recovery ...
 min_progress_m: 0.3            # ... progress = the remaining path shrank by this much
-recovery_duration_s: 4.0       # a recovery backs off (first half) and turns towards the path (second half)
+recovery_duration_s: 4.0       # a recovery backs off (first half; where it cannot, drives ahead over known free ground) and turns towards the path (second half)
 recovery_backoff_fraction: 0.3 # reverse speed of the back-off, fraction of max_linear_velocity_mps
 max_recoveries: 2              # after this many recoveries without progress the goal is aborted
-recovery_half_width_m: 0.2525  # the back-off goes only over ground the map knows as free, this half width of the body (else it only turns)
+recovery_half_width_m: 0.2525  # the back-off goes only over ground the map knows as free, this half width of the body (else ahead, or it only turns)
 # right of way between teammates (lower robot id first), from the team's states
 yield_after_s: 3.0             # no progress this long with a teammate of right of way (the one that leaves the start first) within yield_radius_m on the way ahead: yield ...
 yield_radius_m: 2.0            # ... to a refuge off the own path ahead, not in a narrow passage ...

@@ -123,17 +123,17 @@ bool TeammateBehind(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robo
   return false;
 }
 
-// Whether the ground the recovery's back-off would cover is known free in the map: the laser
-// looks ahead only, so the costmap (the team's map) is all the robot knows of what is behind it.
-// Checked along the centre line and the two sides of the body, over the back-off plus the
-// clearance radius behind the centre.
-bool KnownFreeBehind(const Costmap& costmap, const Pose2D& pose, double backoff_m, double rear_m,
-                     double half_width_m) {
+// Whether the ground a straight move of `distance_m` backwards (direction -1) or ahead (+1)
+// would cover is known free in the map: the laser looks ahead only, so the costmap (the team's
+// map) is all the robot knows of what is behind it. Checked along the centre line and the two
+// sides of the body, over the move plus `extent_m` beyond the centre.
+bool KnownFreeAlong(const Costmap& costmap, const Pose2D& pose, double direction, double distance_m,
+                    double extent_m, double half_width_m) {
   const GridGeometry& g = costmap.geometry;
   const double step = 0.5 * g.resolution_m;
-  for (double x = 0.0; x <= backoff_m + rear_m; x += step)
+  for (double x = 0.0; x <= distance_m + extent_m; x += step)
     for (const double y : {-half_width_m, 0.0, half_width_m}) {
-      const int cell = g.worldToIndex(pose * Eigen::Vector2d(-x, y));
+      const int cell = g.worldToIndex(pose * Eigen::Vector2d(direction * x, y));
       if (cell < 0 || !costmap.isFree(cell)) return false;
     }
   return true;
@@ -424,11 +424,18 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     // ground the map does not know as free.
     const double backoff_m = options_.recovery_backoff_fraction * options_.follower.max_linear_velocity_mps *
                              0.5 * options_.recovery_duration_s;
-    if (elapsed < 0.5 * options_.recovery_duration_s && !TeammateBehind(pose, other_robots) &&
-        KnownFreeBehind(costmap, pose, backoff_m, options_.planner.robot_clearance_radius_m,
-                        options_.recovery_half_width_m)) {
+    const double extent = options_.planner.robot_clearance_radius_m, side = options_.recovery_half_width_m;
+    const bool first_half = elapsed < 0.5 * options_.recovery_duration_s;
+    if (first_half && !TeammateBehind(pose, other_robots) &&
+        KnownFreeAlong(costmap, pose, -1.0, backoff_m, extent, side)) {
       step.command.velocity = -options_.recovery_backoff_fraction;
       step.reason = "recovery: backing off";
+    } else if (first_half && KnownFreeAlong(costmap, pose, 1.0, backoff_m, extent, side)) {
+      // Cannot back off (a wall, a teammate or unseen ground behind): out ahead instead, where
+      // the laser sees. A robot in a door that cannot turn between the jambs gets out of it
+      // before it turns (hospital runs: one sat in a door from 67 s to 900 s, turning only).
+      step.command.velocity = options_.recovery_backoff_fraction;
+      step.reason = "recovery: driving ahead";
     } else {
       step.command.turn = out.command.turn;
       step.reason = "recovery: turning towards the path";

@@ -21,16 +21,17 @@ struct NavigationOptions {
   // After each costmap update the path this far ahead of the robot is checked for blocked cells.
   double blocked_check_distance_m = 3.0;
   // No progress (the remaining path did not shrink by min_progress_m) for progress_timeout_s
-  // starts a recovery (back off, turn to the path, replan); after max_recoveries the goal is
-  // aborted with a reason.
+  // starts a recovery (back off, or drive ahead where it cannot; turn to the path; replan);
+  // after max_recoveries the goal is aborted with a reason.
   double progress_timeout_s = 15.0;
   double min_progress_m = 0.3;
   double recovery_duration_s = 4.0;
-  double recovery_backoff_fraction = 0.3;  // reverse speed during the first half of a recovery
+  double recovery_backoff_fraction = 0.3;  // speed during the first half of a recovery
   int max_recoveries = 2;
   // The back-off only goes over ground the map knows as free, for this half width of the body
   // (the Pioneer 3-AT's) and the planner's robot_clearance_radius_m behind its centre: the laser
-  // looks ahead only. Otherwise (or with a teammate right behind) the recovery only turns.
+  // looks ahead only. Otherwise (or with a teammate right behind) the recovery drives ahead over
+  // ground the map knows as free (the same extent ahead), and where it cannot, only turns.
   double recovery_half_width_m = 0.2525;
   // Right of way between teammates (the one that leaves the start first goes first: the node's
   // setRightOfWay): a robot without progress for yield_after_s while a teammate with right of way

@@ -319,6 +319,40 @@ TEST_F(NavigationTest, RecoveryDoesNotBackOntoUnknownGround) {
   EXPECT_TRUE(recovered);
 }
 
+// A robot that cannot back off (a wall right behind it) drives ahead in the first half of the
+// recovery, over ground the map knows as free, then turns: one that cannot turn where it stands
+// (in a door) gets out first. With the way ahead not free either, it only turns.
+TEST_F(NavigationTest, RecoveryDrivesAheadWhenItCannotBackOff) {
+  const auto recovery_velocities = [&](double ahead_wall_x) {
+    OccupancyGrid grid = grid_;
+    FillBox(&grid, 1.3, 3.5, 1.6, 5.5, kOccupied);  // just behind the robot
+    if (ahead_wall_x > 0.0) FillBox(&grid, ahead_wall_x, 3.5, ahead_wall_x + 0.3, 5.5, kOccupied);
+    const Costmap costmap = BuildCostmap(grid, CostmapOptions{});
+    Navigation nav(options_);
+    const Pose2D pose{2.0, 4.5, 0.0};
+    NavigationGoal goal;
+    goal.position = {2.0, 1.5};  // behind and to the side: the path starts with a turn
+    now_ = 0.0;
+    EXPECT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+    std::vector<std::pair<double, std::string>> seen;
+    for (; now_ < options_.progress_timeout_s + options_.recovery_duration_s; now_ += kDt) {
+      const NavigationStep step = nav.update(now_, pose, costmap, false, {});
+      if (step.status == NavigationStatus::kRecovering && step.reason.rfind("recovery:", 0) == 0)
+        seen.emplace_back(step.command.velocity, step.reason);
+    }
+    return seen;
+  };
+  const auto open_ahead = recovery_velocities(-1.0);
+  ASSERT_FALSE(open_ahead.empty());
+  EXPECT_GT(open_ahead.front().first, 0.0) << open_ahead.front().second;
+  EXPECT_EQ(open_ahead.front().second, "recovery: driving ahead");
+  EXPECT_EQ(open_ahead.back().second, "recovery: turning towards the path");
+  for (const auto& [velocity, reason] : open_ahead) EXPECT_GE(velocity, 0.0) << reason;
+  const auto blocked_ahead = recovery_velocities(2.5);  // a wall 0.5 m ahead as well
+  ASSERT_FALSE(blocked_ahead.empty());
+  for (const auto& [velocity, reason] : blocked_ahead) EXPECT_EQ(velocity, 0.0) << reason;
+}
+
 // Robots packed at the start leave in turn: a robot holds (zero motion, stop mode) while a
 // teammate that leaves first is near, and sets off once it has moved away; later goals are not
 // held again.
