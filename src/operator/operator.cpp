@@ -511,7 +511,7 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
       // in hospital runs when any arc that drives could escape).
       if (arc.linear_mps <= 0.0 || std::abs(arc.turn) > kEscapeAheadMaxTurn) continue;
       // Free distance (cm), ties to the arc nearest to the request.
-      const double free_cm = std::floor(100.0 * select_free_s_[static_cast<size_t>(a)] * std::abs(arc.linear_mps));
+      const double free_cm = std::floor(100.0 * select_free_s_[static_cast<size_t>(a)] * arc.linear_mps);
       if (free_cm < 1.0) continue;
       const double towards = Eigen::Vector2d(arc.velocity, arc.turn).normalized().dot(requested);
       if (free_cm > freest_cm || (free_cm == freest_cm && towards > freest_towards)) {

@@ -19,9 +19,10 @@ std::vector<std::string> FrontierSearchOptions::Validate() const {
 }
 
 namespace {
-// The 4 neighbours of a cell: the frontier cell's definition.
-constexpr int kDx[4] = {1, -1, 0, 0};
-constexpr int kDy[4] = {0, 0, 1, -1};
+// The 8 neighbours of a cell, its 4-neighbours first: the first 4 define a frontier cell, all 8
+// (or the first 4, with connectivity 4) join frontier cells into frontiers.
+constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 }  // namespace
 
 bool IsFrontierCell(const Costmap& costmap, int cell, bool map_border_is_frontier) {
@@ -141,10 +142,6 @@ std::vector<Frontier> FindFrontiers(const Costmap& costmap, const WavefrontResul
 
 namespace {
 
-// The 8 neighbours of a cell, the first 4 of them its 4-neighbours: how frontier cells join.
-constexpr int kJoinDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-constexpr int kJoinDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-
 // Whether the reachable frontier cells `cells` (one group of GroupFrontiers) belong to a
 // frontier at least min_frontier_size_m long when its unreachable frontier cells count too: the
 // free cells with an unknown neighbour that join them, reachable or not. A speck is a small
@@ -166,7 +163,7 @@ bool PartOfLongFrontier(const Costmap& costmap, const std::vector<int>& cells,
     stack.pop_back();
     const int cx = g.cellX(cell), cy = g.cellY(cell);
     for (int k = 0; k < neighbours && seen.size() < needed; ++k) {
-      const int nx = cx + kJoinDx[k], ny = cy + kJoinDy[k];
+      const int nx = cx + kDx[k], ny = cy + kDy[k];
       if (!g.contains(nx, ny)) continue;
       const int next = g.index(nx, ny);
       if (std::find(seen.begin(), seen.end(), next) != seen.end() ||
@@ -216,7 +213,7 @@ std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResu
       f.cells.push_back(cell);
       const int cx = g.cellX(cell), cy = g.cellY(cell);
       for (int k = 0; k < neighbours; ++k) {
-        const int nx = cx + kJoinDx[k], ny = cy + kJoinDy[k];
+        const int nx = cx + kDx[k], ny = cy + kDy[k];
         if (!g.contains(nx, ny)) continue;
         const int next = g.index(nx, ny);
         const auto at = position(next);

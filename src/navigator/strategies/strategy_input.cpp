@@ -165,11 +165,6 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     frontier_cells.insert(frontier_cells.end(), f.cells.begin(), f.cells.end());
   WavefrontResult& other = ws.other;
 
-  // Whether a teammate's wave claims a frontier cell from this robot in the MultiWave: it arrives
-  // cheaper, or at the same cost with the smaller robot id.
-  const auto claims = [robot_id](uint32_t theirs, uint32_t mine, int their_id) {
-    return theirs < mine || (theirs == mine && their_id < robot_id);
-  };
   if (needs.multiwave) {
     // Sources by robot id, so every robot of the team computes the same partition (equal travel:
     // the smaller id). A WAITING teammate claims no region: it pursues no frontier, and if it
@@ -186,6 +181,11 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       if (team_cells[i] >= 0 && team[i].status != robot_status::kWaiting)
         robots.emplace_back(team[i].robot_id, team_cells[i]);
     std::sort(robots.begin(), robots.end());
+    // Whether a teammate's wave claims a frontier cell from this robot: it arrives cheaper, or at
+    // the same cost with the smaller robot id.
+    const auto claims = [robot_id](uint32_t theirs, uint32_t mine, int their_id) {
+      return theirs < mine || (theirs == mine && their_id < robot_id);
+    };
     in.multiwave_owner.assign(static_cast<size_t>(in.frontier_cell_count), robot_id);
     if (!robots.empty()) {
       std::vector<WavefrontSource> sources;
