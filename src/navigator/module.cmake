@@ -5,6 +5,7 @@ coop_add_library(coop_navigator
     src/navigator/planner.cpp
     src/navigator/path_follower.cpp
     src/navigator/navigation.cpp
+    src/navigator/parking.cpp
     src/navigator/navigator_options.cpp
   LIBS coop_common opencv_core opencv_imgproc Eigen3::Eigen)
 
@@ -23,6 +24,7 @@ coop_add_unit_test(test_navigator
     test/unit/navigator/planner_test.cpp
     test/unit/navigator/path_follower_test.cpp
     test/unit/navigator/navigation_test.cpp
+    test/unit/navigator/parking_test.cpp
     test/unit/navigator/navigator_config_test.cpp
   LIBS coop_navigator yaml-cpp)
 

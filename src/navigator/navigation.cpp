@@ -35,6 +35,7 @@ std::vector<std::string> NavigationOptions::Validate() const {
   if (!(departure_max_wait_s >= 0.0)) p.push_back("departure_max_wait_s must be >= 0");
   for (const std::string& s : planner.Validate()) p.push_back("planner: " + s);
   for (const std::string& s : follower.Validate()) p.push_back("follower: " + s);
+  for (const std::string& s : parking.Validate()) p.push_back(s);
   return p;
 }
 
@@ -93,6 +94,18 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
   recovery_start_s_.reset();
   yield_start_s_.reset();
   return plan;
+}
+
+bool Navigation::park(const Costmap& costmap, const Pose2D& pose, const std::vector<Eigen::Vector2d>& other_robots,
+                      const std::vector<Eigen::Vector2d>& taken, double now_s) {
+  if (costmap.geometry.size() == 0 || !pose.isFinite()) return false;
+  const std::optional<Eigen::Vector2d> place = FindParkingPlace(
+      costmap, planner_.carvedPenalty(costmap, pose.translation(), {}), pose.translation(), taken,
+      options_.follower.goal_tolerance_m, options_.parking);
+  if (!place) return false;
+  NavigationGoal goal;
+  goal.position = *place;
+  return start(goal, costmap, pose, other_robots, now_s).ok();
 }
 
 void Navigation::cancel() {

@@ -38,6 +38,8 @@ namespace nav {
 namespace {
 
 constexpr double kWarnPeriodS = 5.0;
+// How often a robot with nothing to do checks whether it stands in its teammates' way.
+constexpr double kParkingCheckS = 5.0;
 using MoveBaseServer = actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>;
 using ExploreServer = actionlib::SimpleActionServer<coop_explore::ExploreAction>;
 
@@ -580,6 +582,7 @@ class NavigatorNode {
       return;
     }
     if (mode_ == Mode::kExploring && exploration_) UpdateExploration(now, *pose);
+    ParkIfInTheWay(now, *pose);
     if (navigation_.active()) {
       const bool changed = costmap_changed_;
       costmap_changed_ = false;
@@ -621,6 +624,29 @@ class NavigatorNode {
       feedback.base_position.pose = ToPoseMsg(*pose);
       move_base_server_.publishFeedback(feedback);
     }
+  }
+
+  // A finished robot that stands in a door or a corridor drives out of its teammates' way
+  // (Navigation::park), checked every kParkingCheckS, to a place away from where the teammates
+  // are and go (two robots finishing together picked the same place). Not a WAITING one: it
+  // shares no target while it waits, so its place would be no teammate's to avoid.
+  void ParkIfInTheWay(double now_s, const Pose2D& pose) {
+    if (mode_ != Mode::kIdle || status_ != coop_explore::RobotState::FINISHED || navigation_.active() ||
+        costmap_builder_.empty() || now_s < next_parking_check_s_)
+      return;
+    next_parking_check_s_ = now_s + kParkingCheckS;
+    std::vector<Eigen::Vector2d> taken;
+    for (const auto& [id, state] : team_) {
+      if (std::abs(now_s - state.stamp_s) > options_.team_state_timeout_s) continue;
+      taken.push_back(state.pose.translation());
+      if (state.has_target) taken.push_back(state.target);
+    }
+    SetTeamForNavigation(now_s);
+    if (!navigation_.park(costmap_builder_.costmap(), pose, OtherRobots(now_s), taken, now_s)) return;
+    const Eigen::Vector2d& place = navigation_.plannedGoal();
+    ROS_INFO("navigator %d: at (%.2f, %.2f), finished: parking out of the way at (%.2f, %.2f)", config_.robot_id,
+             pose.x, pose.y, place.x(), place.y());
+    PublishPlan();
   }
 
   // Logs what the navigation is doing when it changes, and a reason that persists every
@@ -744,6 +770,7 @@ class NavigatorNode {
   std::string status_reason_;
   std::optional<Eigen::Vector2d> exploration_target_;
   double explore_start_s_ = 0.0, explore_timeout_s_ = 0.0, next_exploration_s_ = 0.0;
+  double next_parking_check_s_ = 0.0;
   int frontier_count_ = 0;
   std::string logged_reason_;  // LogNavigationReason
   double logged_reason_s_ = -1e9;

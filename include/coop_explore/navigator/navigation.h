@@ -10,6 +10,7 @@
 
 #include "coop_explore/common/costmap.h"
 #include "coop_explore/common/pose2d.h"
+#include "coop_explore/navigator/parking.h"
 #include "coop_explore/navigator/path_follower.h"
 #include "coop_explore/navigator/planner.h"
 
@@ -63,6 +64,7 @@ struct NavigationOptions {
   double narrow_lookahead_m = 1.5;
   PlannerOptions planner;
   FollowerOptions follower;
+  ParkingOptions parking;
 
   std::vector<std::string> Validate() const;
 };
@@ -127,6 +129,13 @@ class Navigation {
   Plan start(const NavigationGoal& goal, const Costmap& costmap, const Pose2D& pose,
              const std::vector<Eigen::Vector2d>& other_robots, double now_s);
   void cancel();
+  // For a robot with nothing to do (e.g. FINISHED): starts a goal to FindParkingPlace
+  // (options().parking, on this robot's planner penalty; `taken`: the places to keep away from,
+  // the teammates' positions and targets) and returns true, or returns false and leaves the
+  // navigation as it is (the robot is out of the way already, parking is off, no place is within
+  // reach, or the plan is refused). `other_robots` as for start().
+  bool park(const Costmap& costmap, const Pose2D& pose, const std::vector<Eigen::Vector2d>& other_robots,
+            const std::vector<Eigen::Vector2d>& taken, double now_s);
   // The positions (map frame) of the teammates this robot gives way to, for the following
   // update() calls; `targets` (empty, or one per robot, NaN where it has none): where they go.
   // A refuge keeps yield_clearance_m off their planned ways to those targets too (where there is

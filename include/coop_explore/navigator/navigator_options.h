@@ -86,6 +86,8 @@ void VisitParameters(NavigatorOptions& o, Visitor&& visit) {
   visit("departure_max_wait_s", n.departure_max_wait_s);
   visit("narrow_penalty", n.narrow_penalty);
   visit("narrow_lookahead_m", n.narrow_lookahead_m);
+  visit("parking_clearance_m", n.parking.clearance_m);
+  visit("parking_search_m", n.parking.search_m);
   PlannerOptions& p = n.planner;
   visit("robot_clearance_radius_m", p.robot_clearance_radius_m);
   visit("team_clearance_radius_m", p.team_clearance_radius_m);
