@@ -29,7 +29,7 @@ replan_period_s: 2.0           # replan the active goal this often (and at once 
 blocked_check_distance_m: 3.0  # after a map update, the path this far ahead is checked for blocked cells
 progress_timeout_s: 15.0       # no progress for this long starts a recovery ...
 min_progress_m: 0.3            # ... progress = the remaining path shrank by this much
-recovery_duration_s: 4.0       # a recovery backs off (first half; where it cannot, drives ahead over known free ground) and turns towards the path (second half)
+recovery_duration_s: 4.0       # a recovery backs off (first half, on while its cell is narrow; where it cannot, drives ahead over known free ground) and turns towards the path (second half)
 recovery_backoff_fraction: 0.3 # reverse speed of the back-off, fraction of max_linear_velocity_mps
 max_recoveries: 2              # after this many recoveries without progress the goal is aborted
 recovery_half_width_m: 0.2525  # the back-off goes only over ground the map knows as free, this half width of the body (else ahead, or it only turns)

@@ -338,19 +338,20 @@ bool Navigation::pathBlockedAhead(const Costmap& costmap, const Pose2D& pose,
   return false;
 }
 
+bool Navigation::narrowAt(const Costmap& costmap, const Eigen::Vector2d& p) const {
+  const int cell = costmap.geometry.worldToIndex(p);
+  // Blocked (inflated) cells count too: the robot is squeezing by.
+  return cell >= 0 && costmap.penalty[static_cast<size_t>(cell)] >= options_.narrow_penalty;
+}
+
 bool Navigation::narrowAhead(const Costmap& costmap, const Pose2D& pose) const {
-  const auto narrow_at = [&](const Eigen::Vector2d& p) {
-    const int cell = costmap.geometry.worldToIndex(p);
-    // Blocked (inflated) cells next to the path count too: the robot is squeezing by.
-    return cell >= 0 && costmap.penalty[static_cast<size_t>(cell)] >= options_.narrow_penalty;
-  };
-  if (narrow_at(pose.translation())) return true;
+  if (narrowAt(costmap, pose.translation())) return true;
   const std::vector<Eigen::Vector2d>& path = follower_.path();
   double travelled = 0.0;
   for (size_t i = followed_segment_; i < path.size(); ++i) {
     if (i > followed_segment_) travelled += (path[i] - path[i - 1]).norm();
     if (travelled > options_.narrow_lookahead_m) break;
-    if (narrow_at(path[i])) return true;
+    if (narrowAt(costmap, path[i])) return true;
   }
   return false;
 }
@@ -438,12 +439,16 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     const double backoff_m = options_.recovery_backoff_fraction * options_.follower.max_linear_velocity_mps *
                              0.5 * options_.recovery_duration_s;
     const double extent = options_.planner.robot_clearance_radius_m, side = options_.recovery_half_width_m;
-    const bool first_half = elapsed < 0.5 * options_.recovery_duration_s;
-    if (first_half && !TeammateBehind(pose, other_robots) &&
+    // Between the jambs of a door (its own cell narrow) a rectangular body cannot turn: turning
+    // there towards the path wedges it askew, and askew it can move neither back nor ahead
+    // (hospital runs: robots sat in a door for 400-740 s). The recovery drives straight on out
+    // of the narrow part, for its whole length if need be, and turns only where there is room.
+    const bool straight = elapsed < 0.5 * options_.recovery_duration_s || narrowAt(costmap, pose.translation());
+    if (straight && !TeammateBehind(pose, other_robots) &&
         KnownFreeAlong(costmap, pose, -1.0, backoff_m, extent, side)) {
       step.command.velocity = -options_.recovery_backoff_fraction;
       step.reason = "recovery: backing off";
-    } else if (first_half && KnownFreeAlong(costmap, pose, 1.0, backoff_m, extent, side)) {
+    } else if (straight && KnownFreeAlong(costmap, pose, 1.0, backoff_m, extent, side)) {
       // Cannot back off (a wall, a teammate or unseen ground behind): out ahead instead, where
       // the laser sees. A robot in a door that cannot turn between the jambs gets out of it
       // before it turns (hospital runs: one sat in a door from 67 s to 900 s, turning only).

@@ -22,7 +22,8 @@ struct NavigationOptions {
   // After each costmap update the path this far ahead of the robot is checked for blocked cells.
   double blocked_check_distance_m = 3.0;
   // No progress (the remaining path did not shrink by min_progress_m) for progress_timeout_s
-  // starts a recovery (back off, or drive ahead where it cannot; turn to the path; replan);
+  // starts a recovery (back off, or drive ahead where it cannot, and on while the robot's cell
+  // is narrow: between door jambs it cannot turn; turn to the path; replan);
   // after max_recoveries the goal is aborted with a reason.
   double progress_timeout_s = 15.0;
   double min_progress_m = 0.3;
@@ -176,6 +177,8 @@ class Navigation {
                         const std::vector<Eigen::Vector2d>& other_robots) const;
   NavigationStep abort(const std::string& reason);
   bool narrowAhead(const Costmap& costmap, const Pose2D& pose) const;
+  // Whether the cell at `p` has at least narrow_penalty (a door, a narrow passage; off the map: no).
+  bool narrowAt(const Costmap& costmap, const Eigen::Vector2d& p) const;
   // Whether a teammate with right of way is within `radius` of `position`.
   bool rightOfWayWithin(const Eigen::Vector2d& position, double radius) const;
   // The robot's position and the path from the segment it follows, until length_m of it.

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -33,6 +36,19 @@ class NavigationTest : public ::testing::Test {
         *min_clearance = std::min(*min_clearance, testing::ClearanceTo(grid_, robot->pose.translation()));
     }
     return step;
+  }
+
+  // The recovery's commands (velocity, reason) of a robot held at `pose` from now_ until its first
+  // recovery is over.
+  std::vector<std::pair<double, std::string>> RecoveryCommands(Navigation* nav, const Pose2D& pose,
+                                                               const Costmap& costmap) {
+    std::vector<std::pair<double, std::string>> seen;
+    for (; now_ < options_.progress_timeout_s + options_.recovery_duration_s; now_ += kDt) {
+      const NavigationStep step = nav->update(now_, pose, costmap, false, {});
+      if (step.status == NavigationStatus::kRecovering && step.reason.rfind("recovery:", 0) == 0)
+        seen.emplace_back(step.command.velocity, step.reason);
+    }
+    return seen;
   }
 
   OccupancyGrid grid_ = TwoRooms(0.05, 1.0, 1.5);
@@ -325,7 +341,7 @@ TEST_F(NavigationTest, RecoveryDoesNotBackOntoUnknownGround) {
 TEST_F(NavigationTest, RecoveryDrivesAheadWhenItCannotBackOff) {
   const auto recovery_velocities = [&](double ahead_wall_x) {
     OccupancyGrid grid = grid_;
-    FillBox(&grid, 1.3, 3.5, 1.6, 5.5, kOccupied);  // just behind the robot
+    FillBox(&grid, 1.1, 3.5, 1.4, 5.5, kOccupied);  // behind the robot, outside its narrow cells
     if (ahead_wall_x > 0.0) FillBox(&grid, ahead_wall_x, 3.5, ahead_wall_x + 0.3, 5.5, kOccupied);
     const Costmap costmap = BuildCostmap(grid, CostmapOptions{});
     Navigation nav(options_);
@@ -334,13 +350,7 @@ TEST_F(NavigationTest, RecoveryDrivesAheadWhenItCannotBackOff) {
     goal.position = {2.0, 1.5};  // behind and to the side: the path starts with a turn
     now_ = 0.0;
     EXPECT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
-    std::vector<std::pair<double, std::string>> seen;
-    for (; now_ < options_.progress_timeout_s + options_.recovery_duration_s; now_ += kDt) {
-      const NavigationStep step = nav.update(now_, pose, costmap, false, {});
-      if (step.status == NavigationStatus::kRecovering && step.reason.rfind("recovery:", 0) == 0)
-        seen.emplace_back(step.command.velocity, step.reason);
-    }
-    return seen;
+    return RecoveryCommands(&nav, pose, costmap);
   };
   const auto open_ahead = recovery_velocities(-1.0);
   ASSERT_FALSE(open_ahead.empty());
@@ -351,6 +361,25 @@ TEST_F(NavigationTest, RecoveryDrivesAheadWhenItCannotBackOff) {
   const auto blocked_ahead = recovery_velocities(2.5);  // a wall 0.5 m ahead as well
   ASSERT_FALSE(blocked_ahead.empty());
   for (const auto& [velocity, reason] : blocked_ahead) EXPECT_EQ(velocity, 0.0) << reason;
+}
+
+// A robot just through a door (its rear between the jambs, its own cell narrow) whose path leads
+// back through it cannot turn there: a rectangular body turning between the jambs wedges askew
+// (hospital runs: robots sat in a door for 400-740 s). Its recovery backs off straight for the
+// whole recovery, out of the door, instead of turning towards the path in the second half.
+TEST_F(NavigationTest, RecoveryInADoorDrivesStraightOutBeforeItTurns) {
+  const Costmap costmap = BuildCostmap(TwoRooms(0.05, 0.95, 1.5), CostmapOptions{});
+  Navigation nav(options_);
+  const Pose2D pose{5.15, 1.5, 0.0};  // the wall is x 4.95-5.05
+  NavigationGoal goal;
+  goal.position = {2.0, 1.5};  // back through the door: the path starts with a half turn
+  ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+  const auto seen = RecoveryCommands(&nav, pose, costmap);
+  ASSERT_GT(seen.size(), 30u);
+  for (const auto& [velocity, reason] : seen) {
+    EXPECT_EQ(reason, "recovery: backing off");
+    EXPECT_LT(velocity, 0.0) << reason;
+  }
 }
 
 // Robots packed at the start leave in turn: a robot holds (zero motion, stop mode) while a
