@@ -354,14 +354,14 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   std::vector<Entry>* const ring = ring_.data();
   uint32_t* const ring_size = ring_size_.data();
 
-  // Appends (c, cell) to the bucket of `key`.
-  const auto push = [&](uint32_t key, uint32_t c, int cell) {
+  // Appends (c, cell) to the bucket of `key`; counted only if `keep`.
+  const auto push = [&](uint32_t key, uint32_t c, int cell, bool keep) {
     const size_t b = bucket_of(key) & kRingMask;
     std::vector<Entry>& bucket = ring[b];
     if (ring_size[b] == bucket.size()) bucket.resize(2 * bucket.size() + 64);
     bucket[ring_size[b]] = {c, cell};
-    ++ring_size[b];
-    ++pending;
+    ring_size[b] += keep;
+    pending += keep;
   };
   // `owner`: the source position of the wave arriving (several sources); (ox, oy): the step.
   const auto relax = [&](int next, uint32_t candidate, int cell, int32_t owner, int ox,
@@ -371,7 +371,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
     if (!kMulti && !kParents) {
       if (candidate < t) {
         t = candidate;
-        push(key(), candidate, next);
+        push(key(), candidate, next, true);
       }
       return;
     }
@@ -379,7 +379,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       t = candidate;
       if (kMulti) label[next] = owner;
       if (kParents) parent[next] = cell;
-      push(key(), candidate, next);
+      push(key(), candidate, next, true);
     } else if (candidate == t && t != kUnreached) {
       // `next` lies in a later bucket, so it is not settled yet: the order-free tie rules.
       if (kMulti && owner < label[next]) {
@@ -396,7 +396,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       t = s.cost;
       if (kMulti) label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
-      push(s.key, s.cost, s.cell);
+      push(s.key, s.cost, s.cell, true);
     } else if (kMulti && s.cost == t && s.position < label[s.cell]) {
       label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
@@ -428,7 +428,8 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
     const size_t slot = bucket & kRingMask;
     const size_t count = ring_size[slot];
     if (order != nullptr && count > 1) sortBucket(bucket * kStraightStep, ring[slot].data(), count);
-    // Relaxations from this bucket land in later ones, so it does not change meanwhile.
+    // Relaxations from this bucket land in later ones, so its count does not change meanwhile
+    // (uncounted writes may still land here and even grow the vector: index it afresh).
     for (size_t i = 0; i < count; ++i) {
       const Entry e = ring[slot][i];
       const int c = e.cell;
@@ -440,7 +441,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
         bounded = true;
         continue;
       }
-      if constexpr (!kDirected) {  // (order is null there; this spares GCC a false warning)
+      if constexpr (!kDirected) {
         if (order != nullptr) order->push_back(c);
       }
       if (settled_ != nullptr) {
