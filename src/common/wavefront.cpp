@@ -30,10 +30,9 @@ static_assert(kDirectedDiagonal - kDirectedStraight <= kDirectedStraight, "strai
 // The dearest step plus the largest rise of the bound, in directed buckets: 16840 / 128 -> 132.
 constexpr uint32_t kDirectedFeedAhead = (kDearestStep + kDirectedDiagonal) / kDirectedBucket + 1;
 // Queued keys lie within the feed-ahead of the current bucket (sources are fed that far ahead).
-// The plain wave uses the first kPlainRing buckets only: fewer, warmer vectors.
 constexpr size_t kRingSize = 256;
-constexpr size_t kPlainRing = 32;
-static_assert(kFeedAhead < kPlainRing && kDirectedFeedAhead < kRingSize && kPlainRing <= kRingSize,
+constexpr size_t kRingMask = kRingSize - 1;
+static_assert(kFeedAhead < kRingSize && kDirectedFeedAhead < kRingSize,
               "the bucket ring must span the dearest step");
 
 // The directed wave's lower bound of the cost from a cell (dx, dy) cells away from toward_cell:
@@ -337,7 +336,6 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
     return kDirected ? key >> kDirectedBucketBits : key / kStraightStep;
   };
   constexpr uint32_t feed_ahead = kDirected ? kDirectedFeedAhead : kFeedAhead;
-  constexpr size_t kRingMask = (kDirected ? kRingSize : kPlainRing) - 1;
   uint32_t* const cost = result->cost.data();
   // Multi-source: the source's position in the list while running (it decides ties). One
   // source: not written here (compute() fills it).
