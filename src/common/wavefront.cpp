@@ -256,40 +256,6 @@ void Wavefront::passBounds(uint64_t base) {
   }
 }
 
-std::vector<int> Wavefront::tracePath(const WavefrontResult& result, int goal) const {
-  std::vector<int> path;
-  const int width = geometry_.width, height = geometry_.height;
-  if (goal < 0 || static_cast<size_t>(goal) >= result.cost.size() || !result.reached(goal) ||
-      result.cost.size() != graph_.size())
-    return path;
-  const uint32_t* const cost = result.cost.data();
-  const auto passable = [&](int x, int y) {
-    return x >= 0 && y >= 0 && x < width && y < height && graph_[y * width + x] != kBlocked;
-  };
-  for (int cell = goal; cell >= 0;) {
-    path.push_back(cell);
-    const int x = cell % width, y = cell / width;
-    const uint16_t p = graph_[cell] & kPenaltyMask;
-    int parent = -1;
-    // By increasing index: the rows below, this one, the row above.
-    for (int dy = -1; dy <= 1 && parent < 0; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if ((dx == 0 && dy == 0) || !passable(x + dx, y + dy)) continue;
-        const bool diagonal = dx != 0 && dy != 0;
-        if (diagonal && (!passable(x + dx, y) || !passable(x, y + dy))) continue;  // no corner cutting
-        const uint32_t before = cost[(y + dy) * width + x + dx];
-        if (before != kUnreached &&
-            before + (diagonal ? diagonal_cost_ : straight_cost_)[p] == cost[cell]) {
-          parent = (y + dy) * width + x + dx;
-          break;
-        }
-      }
-    cell = parent;
-  }
-  std::reverse(path.begin(), path.end());
-  return path;
-}
-
 int Wavefront::markReachable(int cell, std::vector<uint8_t>* reachable) {
   const int width = geometry_.width, height = geometry_.height;
   reachable->assign(graph_.size(), 0);

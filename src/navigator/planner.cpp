@@ -124,12 +124,11 @@ Plan Planner::plan(const Costmap& costmap, const Eigen::Vector2d& start, const E
   wave_options.toward_cell = goal_cell;
   wave_options.stop_cell = goal_cell;
   wave_options.record_labels = false;
-  wave_options.record_parents = false;  // the path is traced back along the costs
   wavefront_.setGrid(g, penalty);
   wavefront_.recompute({{start_cell, 0, 0}}, wave_options, &wave_);  // resets what the last one settled
   const WavefrontResult& wave = wave_;
   if (goal_passable && wave.reached(goal_cell))
-    return finish(wavefront_.tracePath(wave, goal_cell), wave.cost[static_cast<size_t>(goal_cell)]);
+    return finish(ExtractPath(wave, goal_cell), wave.cost[static_cast<size_t>(goal_cell)]);
 
   int target = goal_cell;
   {
@@ -166,7 +165,7 @@ Plan Planner::plan(const Costmap& costmap, const Eigen::Vector2d& start, const E
     plan.goal_moved = true;
     plan.goal = g.indexToWorld(target);
   }
-  return finish(wavefront_.tracePath(wave, target), wave.cost[static_cast<size_t>(target)]);
+  return finish(ExtractPath(wave, target), wave.cost[static_cast<size_t>(target)]);
 }
 
 double PathLength(const std::vector<Eigen::Vector2d>& points) {

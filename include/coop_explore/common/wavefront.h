@@ -147,13 +147,6 @@ class Wavefront {
   void recompute(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
                  WavefrontResult* result);
 
-  // The path ExtractPath would give from recorded parents, found from the costs instead (so the
-  // wave need not record parents): from `goal` back along the smallest-index neighbour on a
-  // least-cost path (cost + step == the cell's cost) to a cell with none, a source. For waves on
-  // the grid of the last setGrid() from one source (with several, the path may change source
-  // where their waves meet). Empty if `goal` is outside the grid or not settled in `result`.
-  std::vector<int> tracePath(const WavefrontResult& result, int goal) const;
-
   // Sets (*reachable)[i] = 1 for every cell a wave from `cell` reaches with no bound and 0 for
   // all others (resized to the grid), and returns their count: the passable cells 4-connected
   // to `cell` (a diagonal step needs both axis neighbours passable, so diagonals connect nothing

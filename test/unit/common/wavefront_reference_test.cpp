@@ -481,39 +481,6 @@ TEST(WavefrontReference, ADirectedWaveSettlesFewCellsOffTheWay) {
   EXPECT_LT(settled(b), settled(a) / 4);
 }
 
-// tracePath finds, from the costs alone, the path the recorded parents give: single-source
-// waves, plain and directed, full and stopped, on random grids with ties everywhere.
-TEST(WavefrontReference, TracePathIsTheRecordedParentsPath) {
-  std::mt19937 rng(17);
-  Wavefront wavefront;
-  WavefrontResult with_parents, without;
-  int long_paths = 0;
-  for (int trial = 0; trial < 300; ++trial) {
-    const GridGeometry g = RandomGeometry(rng);
-    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
-    wavefront.setGrid(g, penalty);
-    std::uniform_int_distribution<int> cell(0, g.size() - 1);
-    const std::vector<WavefrontSource> source = {
-        {cell(rng), 1, static_cast<uint32_t>(std::uniform_int_distribution<int>(0, 2)(rng)) * 1000}};
-    WavefrontOptions o;
-    o.record_order = false;
-    if (trial % 2 == 1) o.toward_cell = cell(rng);
-    if (trial % 3 == 1) o.stop_cell = cell(rng);
-    wavefront.compute(source, o, &with_parents);
-    o.record_parents = false;
-    wavefront.compute(source, o, &without);
-    ASSERT_EQ(without.cost, with_parents.cost);
-    for (int goal = 0; goal < g.size(); ++goal) {
-      const std::vector<int> expected = ExtractPath(with_parents, goal);
-      ASSERT_EQ(wavefront.tracePath(without, goal), expected) << "trial " << trial << " goal " << goal;
-      long_paths += expected.size() > 10;
-    }
-    EXPECT_TRUE(wavefront.tracePath(without, -1).empty());
-    EXPECT_TRUE(wavefront.tracePath(without, g.size()).empty());
-  }
-  EXPECT_GT(long_paths, 1000);
-}
-
 TEST(WavefrontReference, SettleCellsStopTheWaveEarly) {
   GridGeometry g;
   g.width = g.height = 200;
