@@ -15,35 +15,14 @@ constexpr uint16_t kSettleFlag = 0x2000;
 constexpr uint16_t kPenaltyMask = 0x03ff;  // kMaxPenalty < 1024
 static_assert(kMaxPenalty <= kPenaltyMask, "clamped penalties must fit the mask");
 // Buckets of kStraightStep: no step is cheaper, so a bucket's cells cannot improve each other.
-// The ring must span the dearest step: 15554 / 1000 -> 16 buckets ahead.
-constexpr uint32_t kDearestStep =
-    (kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2) / kPenaltyScale;
-constexpr uint32_t kFeedAhead = kDearestStep / kStraightStep + 1;
-// A directed wave's key (cost + DirectedBound) rises by at least kDirectedBucket per step: the
-// bound's straight and diagonal steps are that much shorter than the wave's, and a step changes
-// the bound by at most one of them (straight: max(872, 1286 - 872); diagonal: 1286).
-constexpr uint32_t kDirectedBucketBits = 7;
-static_assert(kDirectedBucket == 1u << kDirectedBucketBits, "the directed bucket is a power of 2");
-constexpr uint32_t kDirectedStraight = kStraightStep - kDirectedBucket;  // 872
-constexpr uint32_t kDirectedDiagonal = kDiagonalStep - kDirectedBucket;  // 1286
-static_assert(kDirectedDiagonal - kDirectedStraight <= kDirectedStraight, "straight steps bound");
-// The dearest step plus the largest rise of the bound, in directed buckets: 16840 / 128 -> 132.
-constexpr uint32_t kDirectedFeedAhead = (kDearestStep + kDirectedDiagonal) / kDirectedBucket + 1;
-// Queued keys lie within the feed-ahead of the current bucket (sources are fed that far ahead).
-constexpr size_t kRingSize = 256;
+// The ring must span the dearest step: 15554 / 1000 -> 16 buckets ahead; 32 leaves room.
+constexpr size_t kRingSize = 32;
 constexpr size_t kRingMask = kRingSize - 1;
-static_assert(kFeedAhead < kRingSize && kDirectedFeedAhead < kRingSize,
+constexpr uint32_t kFeedAhead = 16;
+// Queued costs lie within kFeedAhead buckets of the current one (sources are fed that far ahead).
+static_assert((kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2) / kPenaltyScale /
+                      kStraightStep + 1 <= kFeedAhead && kFeedAhead < kRingSize,
               "the bucket ring must span the dearest step");
-
-// The directed wave's lower bound of the cost from a cell (dx, dy) cells away from toward_cell:
-// octile with shortened steps, so it never exceeds the real cost and drops by less than a step.
-inline uint32_t DirectedBound(int dx, int dy) {
-  dx = dx < 0 ? -dx : dx;
-  dy = dy < 0 ? -dy : dy;
-  const uint32_t lo = static_cast<uint32_t>(std::min(dx, dy));
-  const uint32_t hi = static_cast<uint32_t>(std::max(dx, dy));
-  return lo * (kDirectedDiagonal - kDirectedStraight) + hi * kDirectedStraight;
-}
 
 // All ones for a blocked cell, else 0: OR-ed into a step's candidate cost it makes the step
 // kUnreached (no improvement) without a branch.
@@ -121,27 +100,20 @@ void Wavefront::run(const std::vector<WavefrontSource>& sources, const Wavefront
   settled_ = incremental ? &result->settled : nullptr;
   settled_cap_ = std::max<size_t>(n / 16, 1024);
 
-  const bool directed = options.toward_cell >= 0 && static_cast<size_t>(options.toward_cell) < n;
-  assert(!directed || (!options.stop_before && options.settle_bounds.empty()));
   starts_.clear();
   for (size_t i = 0; i < sources.size(); ++i) {
     const WavefrontSource& s = sources[i];
     if (s.cell < 0 || static_cast<size_t>(s.cell) >= n || graph_[s.cell] == kBlocked ||
         s.initial_cost > options.max_cost)
       continue;
-    uint32_t key = s.initial_cost;
-    if (directed)
-      key += DirectedBound(geometry_.cellX(s.cell) - geometry_.cellX(options.toward_cell),
-                           geometry_.cellY(s.cell) - geometry_.cellY(options.toward_cell));
-    starts_.push_back({key, s.initial_cost, static_cast<int32_t>(i), s.cell, s.label});
+    starts_.push_back({s.initial_cost, static_cast<int32_t>(i), s.cell, s.label});
   }
   const bool multi = starts_.size() > 1;
   // Several sources: `label` tracks the owners while running. One source: filled at the end.
   if ((multi || options.record_labels) && result->label.size() != n) result->label.assign(n, -1);
   if (!starts_.empty()) {
-    // Fed in key order (ties between sources are settled by position whatever the order).
     std::sort(starts_.begin(), starts_.end(), [](const Start& a, const Start& b) {
-      return a.key != b.key ? a.key < b.key : a.position < b.position;
+      return a.cost != b.cost ? a.cost < b.cost : a.position < b.position;
     });
     settle_remaining_ = 0;
     for (const int cell : options.settle_cells)
@@ -170,20 +142,10 @@ void Wavefront::run(const std::vector<WavefrontSource>& sources, const Wavefront
       std::sort(bounds_.begin(), bounds_.end());
     }
     stop_at_once_ = !options.settle_cells.empty() && settle_remaining_ == 0;
-    if (directed) {
-      if (multi)
-        options.record_parents ? run<true, true, true>(options, result)
-                               : run<true, false, true>(options, result);
-      else
-        options.record_parents ? run<false, true, true>(options, result)
-                               : run<false, false, true>(options, result);
-    } else if (multi) {
-      options.record_parents ? run<true, true, false>(options, result)
-                             : run<true, false, false>(options, result);
-    } else {
-      options.record_parents ? run<false, true, false>(options, result)
-                             : run<false, false, false>(options, result);
-    }
+    if (multi)
+      options.record_parents ? run<true, true>(options, result) : run<true, false>(options, result);
+    else
+      options.record_parents ? run<false, true>(options, result) : run<false, false>(options, result);
     for (const int cell : options.settle_cells)
       if (cell >= 0 && static_cast<size_t>(cell) < n && graph_[cell] != kBlocked)
         graph_[cell] &= static_cast<uint16_t>(~kSettleFlag);
@@ -290,24 +252,15 @@ int Wavefront::markReachable(int cell, std::vector<uint8_t>* reachable) {
   return count;
 }
 
-template <bool kMulti, bool kParents, bool kDirected>
+template <bool kMulti, bool kParents>
 void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   const int width = geometry_.width;
-  // Directed: the popped cell's offset from toward_cell (ex, ey), set per cell.
-  const int tx = kDirected ? geometry_.cellX(options.toward_cell) : 0;
-  const int ty = kDirected ? geometry_.cellY(options.toward_cell) : 0;
-  int ex = 0, ey = 0;
-  const double inverse_width = 1.0 / width;
-  const auto bucket_of = [](uint32_t key) -> uint32_t {
-    return kDirected ? key >> kDirectedBucketBits : key / kStraightStep;
-  };
-  constexpr uint32_t feed_ahead = kDirected ? kDirectedFeedAhead : kFeedAhead;
   uint32_t* const cost = result->cost.data();
   // Multi-source: the source's position in the list while running (it decides ties). One
   // source: not written here (compute() fills it).
   int32_t* const label = result->label.data();
   int32_t* const parent = kParents ? result->parent.data() : nullptr;
-  std::vector<int>* const order = options.record_order && !kDirected ? &result->order : nullptr;
+  std::vector<int>* const order = options.record_order ? &result->order : nullptr;
   const uint16_t* const graph = graph_.data();
   const uint32_t* const straight = straight_cost_.data();
   const uint32_t* const diagonal = diagonal_cost_.data();
@@ -318,24 +271,22 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   std::vector<Entry>* const ring = ring_.data();
   uint32_t* const ring_size = ring_size_.data();
 
-  // Appends (c, cell) to the bucket of `key`; counted only if `keep`.
-  const auto push = [&](uint32_t key, uint32_t c, int cell, bool keep) {
-    const size_t b = bucket_of(key) & kRingMask;
+  // Appends (c, cell) to its bucket; counted only if `keep` (branch-free for the plain wave).
+  const auto push = [&](uint32_t c, int cell, bool keep) {
+    const size_t b = (c / kStraightStep) & kRingMask;
     std::vector<Entry>& bucket = ring[b];
     if (ring_size[b] == bucket.size()) bucket.resize(2 * bucket.size() + 64);
     bucket[ring_size[b]] = {c, cell};
     ring_size[b] += keep;
     pending += keep;
   };
-  // `owner`: the source position of the wave arriving (several sources); (ox, oy): the step.
-  const auto relax = [&](int next, uint32_t candidate, int cell, int32_t owner, int ox,
-                          int oy) __attribute__((always_inline)) {
+  // `owner`: the source position of the wave arriving (several sources).
+  const auto relax = [&](int next, uint32_t candidate, int cell, int32_t owner) {
     uint32_t& t = cost[next];
-    const auto key = [&] { return kDirected ? candidate + DirectedBound(ex + ox, ey + oy) : candidate; };
     if (!kMulti && !kParents) {
       if (candidate < t) {
         t = candidate;
-        push(key(), candidate, next, true);
+        push(candidate, next, true);
       }
       return;
     }
@@ -343,7 +294,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       t = candidate;
       if (kMulti) label[next] = owner;
       if (kParents) parent[next] = cell;
-      push(key(), candidate, next, true);
+      push(candidate, next, true);
     } else if (candidate == t && t != kUnreached) {
       // `next` lies in a later bucket, so it is not settled yet: the order-free tie rules.
       if (kMulti && owner < label[next]) {
@@ -360,7 +311,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       t = s.cost;
       if (kMulti) label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
-      push(s.key, s.cost, s.cell, true);
+      push(s.cost, s.cell, true);
     } else if (kMulti && s.cost == t && s.position < label[s.cell]) {
       label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
@@ -368,19 +319,18 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   };
 
   size_t next_start = 0;
-  uint32_t bucket = bucket_of(starts_.front().key);
+  uint32_t bucket = starts_.front().cost / kStraightStep;
   bool stop = false, bounded = false;
   while (true) {
     while (next_start < starts_.size() &&
-           bucket_of(starts_[next_start].key) <= bucket + feed_ahead)
+           starts_[next_start].cost / kStraightStep <= bucket + kFeedAhead)
       feed(starts_[next_start++]);
     if (pending == 0) {
       if (next_start == starts_.size()) break;
-      bucket = bucket_of(starts_[next_start].key);  // an empty ring jumps ahead
+      bucket = starts_[next_start].cost / kStraightStep;  // an empty ring jumps ahead
       continue;
     }
-    // (A directed bucket's keys bound no cost: there max_cost is checked per cell below.)
-    if (!kDirected && static_cast<uint64_t>(bucket) * kStraightStep > max_cost) {
+    if (static_cast<uint64_t>(bucket) * kStraightStep > max_cost) {
       bounded = true;
       break;
     }
@@ -405,9 +355,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
         bounded = true;
         continue;
       }
-      if constexpr (!kDirected) {
-        if (order != nullptr) order->push_back(c);
-      }
+      if (order != nullptr) order->push_back(c);
       if (settled_ != nullptr) {
         // A wave that settles a good part of the grid is cheaper to reset in one pass.
         if (settled_->size() < settled_cap_) {
@@ -424,14 +372,6 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       }
       const uint32_t here = e.cost;
       const int32_t owner = kMulti ? label[c] : 0;
-      if (kDirected) {
-        // c / width without an integer division (exact after the correction).
-        int y = static_cast<int>(static_cast<double>(c) * inverse_width);
-        y -= y * width > c;
-        y += (y + 1) * width <= c;
-        ex = c - y * width - tx;
-        ey = y - ty;
-      }
       uint16_t pe, pw, pn, ps;
       if (!(graph[c] & kBorderFlag)) {
         pe = graph[c + 1];
@@ -446,19 +386,18 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
         ps = y > 0 ? graph[c - width] : kBlocked;
         if (pe == kBlocked && pw == kBlocked && pn == kBlocked && ps == kBlocked) continue;
         // Outside the grid there is no cell to relax: only passable axis neighbours are inside.
-        if (pe != kBlocked) relax(c + 1, here + straight[pe & kPenaltyMask], c, owner, 1, 0);
-        if (pw != kBlocked) relax(c - 1, here + straight[pw & kPenaltyMask], c, owner, -1, 0);
-        if (pn != kBlocked) relax(c + width, here + straight[pn & kPenaltyMask], c, owner, 0, 1);
-        if (ps != kBlocked) relax(c - width, here + straight[ps & kPenaltyMask], c, owner, 0, -1);
-        const auto diagonal_step = [&](int ox, int oy) {
-          const int next = c + oy * width + ox;
+        if (pe != kBlocked) relax(c + 1, here + straight[pe & kPenaltyMask], c, owner);
+        if (pw != kBlocked) relax(c - 1, here + straight[pw & kPenaltyMask], c, owner);
+        if (pn != kBlocked) relax(c + width, here + straight[pn & kPenaltyMask], c, owner);
+        if (ps != kBlocked) relax(c - width, here + straight[ps & kPenaltyMask], c, owner);
+        const auto diagonal_step = [&](int next) {
           const uint16_t p = graph[next];
-          if (p != kBlocked) relax(next, here + diagonal[p & kPenaltyMask], c, owner, ox, oy);
+          if (p != kBlocked) relax(next, here + diagonal[p & kPenaltyMask], c, owner);
         };
-        if (pe != kBlocked && pn != kBlocked) diagonal_step(1, 1);
-        if (pe != kBlocked && ps != kBlocked) diagonal_step(1, -1);
-        if (pw != kBlocked && pn != kBlocked) diagonal_step(-1, 1);
-        if (pw != kBlocked && ps != kBlocked) diagonal_step(-1, -1);
+        if (pe != kBlocked && pn != kBlocked) diagonal_step(c + width + 1);
+        if (pe != kBlocked && ps != kBlocked) diagonal_step(c - width + 1);
+        if (pw != kBlocked && pn != kBlocked) diagonal_step(c + width - 1);
+        if (pw != kBlocked && ps != kBlocked) diagonal_step(c - width - 1);
         continue;
       }
       // Interior: no branch on blockedness. A step into a blocked cell, or a diagonal past a
@@ -466,14 +405,14 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       const uint32_t be = Unless(pe), bw = Unless(pw), bn = Unless(pn), bs = Unless(ps);
       const uint16_t pne = graph[c + width + 1], pse = graph[c - width + 1];
       const uint16_t pnw = graph[c + width - 1], psw = graph[c - width - 1];
-      relax(c + 1, (here + straight[pe & kPenaltyMask]) | be, c, owner, 1, 0);
-      relax(c - 1, (here + straight[pw & kPenaltyMask]) | bw, c, owner, -1, 0);
-      relax(c + width, (here + straight[pn & kPenaltyMask]) | bn, c, owner, 0, 1);
-      relax(c - width, (here + straight[ps & kPenaltyMask]) | bs, c, owner, 0, -1);
-      relax(c + width + 1, (here + diagonal[pne & kPenaltyMask]) | be | bn | Unless(pne), c, owner, 1, 1);
-      relax(c - width + 1, (here + diagonal[pse & kPenaltyMask]) | be | bs | Unless(pse), c, owner, 1, -1);
-      relax(c + width - 1, (here + diagonal[pnw & kPenaltyMask]) | bw | bn | Unless(pnw), c, owner, -1, 1);
-      relax(c - width - 1, (here + diagonal[psw & kPenaltyMask]) | bw | bs | Unless(psw), c, owner, -1, -1);
+      relax(c + 1, (here + straight[pe & kPenaltyMask]) | be, c, owner);
+      relax(c - 1, (here + straight[pw & kPenaltyMask]) | bw, c, owner);
+      relax(c + width, (here + straight[pn & kPenaltyMask]) | bn, c, owner);
+      relax(c - width, (here + straight[ps & kPenaltyMask]) | bs, c, owner);
+      relax(c + width + 1, (here + diagonal[pne & kPenaltyMask]) | be | bn | Unless(pne), c, owner);
+      relax(c - width + 1, (here + diagonal[pse & kPenaltyMask]) | be | bs | Unless(pse), c, owner);
+      relax(c + width - 1, (here + diagonal[pnw & kPenaltyMask]) | bw | bn | Unless(pnw), c, owner);
+      relax(c - width - 1, (here + diagonal[psw & kPenaltyMask]) | bw | bs | Unless(psw), c, owner);
     }
     pending -= count;
     ring_size[slot] = 0;

@@ -37,7 +37,6 @@ constexpr uint32_t kStraightStep = 1000;
 constexpr uint32_t kDiagonalStep = 1414;  // 1000 * sqrt(2), error 1.5e-5
 constexpr uint32_t kPenaltyScale = 100;   // penalty 100 doubles a cell's step cost
 constexpr uint16_t kMaxPenalty = 1000;    // larger penalties (but kBlocked) are clamped
-constexpr uint32_t kDirectedBucket = 128;  // bucket width of a wave with a toward_cell
 
 // The step cost into a cell of penalty `penalty` along a step of `length` (kStraightStep or
 // kDiagonalStep): the one formula the wavefront and every search on its cost model use.
@@ -70,14 +69,6 @@ struct WavefrontOptions {
   // wave runs); those of other cells may be tentative (cost >= bound tells them). Returning true
   // stops the wave there: for a caller that knows its answer early (branch and bound).
   std::function<bool(uint64_t bound)> stop_before;
-  // -1, or the cell the wave heads for (A* on the wave): cells are settled in the order of their
-  // cost plus a lower bound of their cost on to this cell (the octile distance with each step
-  // shortened by kDirectedBucket, so that every step still raises that sum by a bucket's width:
-  // a bucket's cells cannot improve each other). With stop_cell at this cell the wave settles
-  // the cells near the best paths to it and few others. Costs, labels and parents of settled
-  // cells follow the rules above. The order is not by cost, so `order` is not filled
-  // (record_order is ignored); stop_before and settle_bounds are not allowed (asserted).
-  int toward_cell = -1;
   // Remember each cell's parent (for ExtractPath); off saves memory and time.
   bool record_parents = true;
   // Fill WavefrontResult::order; off saves time (a sort per cost bucket).
@@ -90,8 +81,7 @@ struct WavefrontOptions {
 // most the cost of the last cell the stop waited for (or max_cost; with settle_bounds: the largest
 // min(cost, bound) over the settle cells; with stop_before: every cell of cost < its bound) is
 // settled with its exact cost and label; cells a little beyond may be settled too; all others
-// read kUnreached / -1. A wave with a toward_cell settles fewer, but the same holds for the cells
-// it settled: exact, all others kUnreached / -1.
+// read kUnreached / -1.
 struct WavefrontResult {
   GridGeometry geometry;
   std::vector<uint32_t> cost;   // kUnreached where no wave arrived
@@ -163,7 +153,7 @@ class Wavefront {
   void sortBucket(uint32_t base, Entry* begin, size_t count);
   void run(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
            WavefrontResult* result, bool incremental);
-  template <bool kMulti, bool kParents, bool kDirected>
+  template <bool kMulti, bool kParents>
   void run(const WavefrontOptions& options, WavefrontResult* result);
 
   GridGeometry geometry_;
@@ -186,10 +176,8 @@ class Wavefront {
   bool stop_at_once_ = false;
   std::vector<int>* settled_ = nullptr;  // recompute(): where run<> lists the settled cells
   size_t settled_cap_ = 0;  // beyond this many the list is dropped (a full reset is cheaper)
-  // Sources after validation: (initial cost, position in the sources list, cell, label), and the
-  // key their bucket is chosen by (the cost, plus the bound on to toward_cell if set).
+  // Sources after validation: (initial cost, position in the sources list, cell, label).
   struct Start {
-    uint32_t key;
     uint32_t cost;
     int32_t position;
     int32_t cell;

@@ -125,22 +125,6 @@ std::vector<WavefrontSource> RandomSources(const GridGeometry& g, std::mt19937& 
   return sources;
 }
 
-// A random grid, sources on it and the reference's answer.
-struct RandomCase {
-  GridGeometry geometry;
-  std::vector<uint16_t> penalty;
-  std::vector<WavefrontSource> sources;
-  Reference reference;
-};
-RandomCase MakeRandomCase(std::mt19937& rng) {
-  RandomCase c;
-  c.geometry = RandomGeometry(rng);
-  c.penalty = RandomPenalty(c.geometry, rng);
-  c.sources = RandomSources(c.geometry, rng);
-  c.reference = Dijkstra(c.geometry, c.penalty, c.sources);
-  return c;
-}
-
 void ExpectMatches(const Reference& ref, const WavefrontResult& r, const std::string& what) {
   ASSERT_EQ(r.cost, ref.cost) << what;
   ASSERT_EQ(r.label, ref.label) << what;
@@ -229,8 +213,10 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
   WavefrontResult r;
   int cut_by_bounds = 0, stopped_by_check = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const RandomCase random_case = MakeRandomCase(rng);
-    const auto& [g, penalty, sources, ref] = random_case;
+    const GridGeometry g = RandomGeometry(rng);
+    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
+    const std::vector<WavefrontSource> sources = RandomSources(g, rng);
+    const Reference ref = Dijkstra(g, penalty, sources);
     wavefront.setGrid(g, penalty);
     const std::string what = "trial " + std::to_string(trial);
     std::uniform_int_distribution<int> cell(0, g.size() - 1);
@@ -298,9 +284,8 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
       for (int i = 0; i < g.size(); ++i)
         if (ref.cost[i] < bound) {
           EXPECT_EQ(r.cost[i], ref.cost[i]) << what << " cell " << i;
-          if (valid_sources > 1) {  // while running: the source's position in the list
+          if (valid_sources > 1)  // while running: the source's position in the list
             EXPECT_EQ(sources[static_cast<size_t>(r.label[i])].label, ref.label[i]) << what;
-          }
         }
       last = bound;
       ++calls;
@@ -387,98 +372,6 @@ TEST(WavefrontReference, MarkReachableIsWhatTheWaveReaches) {
     }
     ASSERT_EQ(count, expected) << "trial " << trial;
   }
-}
-
-// A wave directed at a cell (toward_cell) settles cells in another order, but every cell it
-// settles is exact (cost, label, parent as the rules say); stopped at that cell, the cell itself
-// is settled with its least cost; not stopped (or the cell unreachable), it settles all that the
-// plain wave settles. Random grids with several sources, ties, max_cost and recompute().
-TEST(WavefrontReference, ADirectedWaveSettlesExactCells) {
-  std::mt19937 rng(16);
-  Wavefront wavefront;
-  WavefrontResult r, reused;
-  int stopped_short = 0;
-  for (int trial = 0; trial < 400; ++trial) {
-    const RandomCase random_case = MakeRandomCase(rng);
-    const auto& [g, penalty, sources, ref] = random_case;
-    wavefront.setGrid(g, penalty);
-    const std::string what = "trial " + std::to_string(trial);
-    WavefrontOptions o;
-    o.toward_cell = std::uniform_int_distribution<int>(0, g.size() - 1)(rng);
-    o.record_parents = trial % 3 != 0;
-    o.record_labels = trial % 5 != 0;
-    const bool bounded = trial % 4 == 0;
-    if (bounded) o.max_cost = std::uniform_int_distribution<uint32_t>(0, 30000)(rng);
-    // Not stopped: exactly the plain wave's cells (within max_cost), no order.
-    wavefront.compute(sources, o, &r);
-    for (int i = 0; i < g.size(); ++i) {
-      const bool inside = ref.cost[i] <= o.max_cost;
-      ASSERT_EQ(r.cost[i], inside ? ref.cost[i] : kUnreached) << what << " cell " << i;
-      if (o.record_labels) {
-        ASSERT_EQ(r.label[i], inside ? ref.label[i] : -1) << what;
-      }
-      if (o.record_parents) {
-        ASSERT_EQ(r.parent[i], inside ? ref.parent[i] : -1) << what;
-      }
-    }
-    ASSERT_TRUE(r.order.empty()) << what;
-    // Stopped at the cell it heads for: that cell exact, every settled cell exact.
-    o.stop_cell = o.toward_cell;
-    for (WavefrontResult* into : {&r, &reused}) {
-      if (into == &r)
-        wavefront.compute(sources, o, into);
-      else
-        wavefront.recompute(sources, o, into);
-      if (ref.cost[o.stop_cell] <= o.max_cost) {
-        ASSERT_EQ(into->cost[o.stop_cell], ref.cost[o.stop_cell]) << what;
-      }
-      int settled = 0, reachable = 0;
-      for (int i = 0; i < g.size(); ++i) {
-        reachable += ref.cost[i] <= o.max_cost;
-        if (!into->reached(i)) {
-          if (o.record_labels) {
-            ASSERT_EQ(into->label[i], -1) << what;
-          }
-          if (o.record_parents) {
-            ASSERT_EQ(into->parent[i], -1) << what;
-          }
-          continue;
-        }
-        ++settled;
-        ASSERT_EQ(into->cost[i], ref.cost[i]) << what << " cell " << i;
-        if (o.record_labels) {
-          ASSERT_EQ(into->label[i], ref.label[i]) << what;
-        }
-        if (o.record_parents) {
-          ASSERT_EQ(into->parent[i], ref.parent[i]) << what;
-        }
-      }
-      if (into == &r) stopped_short += settled < reachable;
-    }
-  }
-  EXPECT_GT(stopped_short, 100);  // the stop did cut waves short
-}
-
-// Directed at a goal 20 cells away in open space, the wave stopped there settles a narrow band
-// along the line to it, not the disc of radius 20 cells a plain stopped wave settles.
-TEST(WavefrontReference, ADirectedWaveSettlesFewCellsOffTheWay) {
-  GridGeometry g;
-  g.width = g.height = 200;
-  const std::vector<uint16_t> penalty(static_cast<size_t>(g.size()), 0);
-  WavefrontOptions plain;
-  plain.stop_cell = g.index(120, 100);
-  plain.record_order = false;
-  WavefrontOptions directed = plain;
-  directed.toward_cell = plain.stop_cell;
-  const WavefrontResult a = ComputeWavefront(g, penalty, {{g.index(100, 100), 0, 0}}, plain);
-  const WavefrontResult b = ComputeWavefront(g, penalty, {{g.index(100, 100), 0, 0}}, directed);
-  const auto settled = [](const WavefrontResult& w) {
-    return std::count_if(w.cost.begin(), w.cost.end(), [](uint32_t c) { return c != kUnreached; });
-  };
-  EXPECT_EQ(b.cost[plain.stop_cell], 20 * kStraightStep);
-  EXPECT_EQ(ExtractPath(b, plain.stop_cell).size(), 21u);
-  EXPECT_GT(settled(a), 1200);  // about pi * 20^2
-  EXPECT_LT(settled(b), settled(a) / 4);
 }
 
 TEST(WavefrontReference, SettleCellsStopTheWaveEarly) {
