@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
-#include <opencv2/imgproc.hpp>
 
 namespace coop_explore {
 namespace mapper {
@@ -45,50 +45,74 @@ LikelihoodField::LikelihoodField(const ScanMatcherOptions& options,
   geometry_.width = static_cast<int>(std::ceil((hi.x() + margin_m - geometry_.origin.x()) / res)) + 1;
   geometry_.height = static_cast<int>(std::ceil((hi.y() + margin_m - geometry_.origin.y()) / res)) + 1;
 
-  cv::Mat image(geometry_.height, geometry_.width, CV_8UC1, cv::Scalar(255));
   point_index_ = Grid<int>(geometry_, -1);
   points_ = points;
+  const int width = geometry_.width, height = geometry_.height;
+  // Squared distance (cells) from each cell to the nearest point's cell, wanted only up to the
+  // clamp: every point stamps its disc of `reach` cells. A distance transform of the whole field
+  // costs per cell, and the field is mostly farther than the clamp from every point (the window
+  // margin around a local map of a few keyframes).
+  const int reach = static_cast<int>(std::ceil(max_distance_m_ / res));
+  const int reach2 = reach * reach;
+  constexpr uint16_t kFar = std::numeric_limits<uint16_t>::max();
+  std::vector<uint16_t> nearest2(static_cast<size_t>(width) * height, kFar);
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector2i c = geometry_.worldToCell(points[i]);
     if (!geometry_.contains(c.x(), c.y())) continue;
-    image.at<uint8_t>(c.y(), c.x()) = 0;
-    point_index_.at(c.x(), c.y()) = static_cast<int>(i);
+    int& index = point_index_.at(c.x(), c.y());
+    const bool stamped = index >= 0;
+    index = static_cast<int>(i);
+    if (stamped) continue;
+    for (int dy = std::max(-reach, -c.y()); dy <= std::min(reach, height - 1 - c.y()); ++dy) {
+      const int span = static_cast<int>(std::sqrt(static_cast<double>(reach2 - dy * dy)));
+      const int x0 = std::max(c.x() - span, 0), x1 = std::min(c.x() + span, width - 1);
+      uint16_t* row = nearest2.data() + static_cast<size_t>(c.y() + dy) * width;
+      for (int x = x0; x <= x1; ++x) {
+        const uint16_t d2 = static_cast<uint16_t>((x - c.x()) * (x - c.x()) + dy * dy);
+        row[x] = std::min(row[x], d2);
+      }
+    }
   }
-  cv::Mat dist;
-  cv::distanceTransform(image, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-
+  // Distance and score by squared cell distance, one entry past the disc for "far".
+  const double inv2s2 = 1.0 / (2.0 * options.score_sigma_m * options.score_sigma_m);
+  std::vector<float> distance_of(static_cast<size_t>(reach2) + 2), score_of(distance_of.size());
+  for (size_t d2 = 0; d2 < distance_of.size(); ++d2) {
+    const double d = d2 > static_cast<size_t>(reach2)
+                         ? max_distance_m_
+                         : std::min<double>(std::sqrt(static_cast<float>(d2)) * res, max_distance_m_);
+    distance_of[d2] = static_cast<float>(d);
+    score_of[d2] = d >= max_distance_m_ ? 0.0f : static_cast<float>(std::exp(-d * d * inv2s2));
+  }
   distance_ = Grid<float>(geometry_, static_cast<float>(max_distance_m_));
   score_ = Grid<float>(geometry_, 0.0f);
-  const double inv2s2 = 1.0 / (2.0 * options.score_sigma_m * options.score_sigma_m);
-  const int width = geometry_.width, height = geometry_.height;
-  for (int y = 0; y < height; ++y) {
-    const float* row = dist.ptr<float>(y);
-    float* distance = distance_.cells.data() + static_cast<size_t>(y) * width;
-    float* score = score_.cells.data() + static_cast<size_t>(y) * width;
-    for (int x = 0; x < width; ++x) {
-      const double d = std::min<double>(row[x] * res, max_distance_m_);
-      distance[x] = static_cast<float>(d);
-      score[x] = d >= max_distance_m_ ? 0.0f : static_cast<float>(std::exp(-d * d * inv2s2));
-    }
+  for (size_t i = 0; i < nearest2.size(); ++i) {
+    const size_t d2 = std::min<size_t>(nearest2[i], static_cast<size_t>(reach2) + 1);
+    distance_.cells[i] = distance_of[d2];
+    score_.cells[i] = score_of[d2];
   }
-  // coarse(x, y) = max of score over [x, x + k) x [y, y + k): separable sliding maxima, each pass
-  // row by row (a row-wise max of whole rows, which the compiler vectorises).
+  // coarse(x, y) = max of score over [x, x + k) x [y, y + k), and block(x, y) the same over
+  // [x, x + k^2)^2 = max of coarse at strides of k: separable sliding maxima, row by row.
   const int k = options.coarse_cells;
-  Grid<float> rows = score_;
-  for (int y = 0; y < height; ++y) {
-    float* out = rows.cells.data() + static_cast<size_t>(y) * width;
-    const float* in = score_.cells.data() + static_cast<size_t>(y) * width;
-    for (int i = 1; i < k; ++i)
-      for (int x = 0; x + i < width; ++x) out[x] = std::max(out[x], in[x + i]);
-  }
-  coarse_ = rows;
-  for (int y = 0; y < height; ++y) {
-    float* out = coarse_.cells.data() + static_cast<size_t>(y) * width;
-    for (int j = y + 1; j < std::min(y + k, height); ++j) {
-      const float* in = rows.cells.data() + static_cast<size_t>(j) * width;
-      for (int x = 0; x < width; ++x) out[x] = std::max(out[x], in[x]);
+  const auto sliding_max = [width, height](const Grid<float>& in, int count, int stride) {
+    Grid<float> rows = in;
+    for (int y = 0; y < height; ++y) {
+      float* out = rows.cells.data() + static_cast<size_t>(y) * width;
+      const float* src = in.cells.data() + static_cast<size_t>(y) * width;
+      for (int i = 1; i < count; ++i)
+        for (int x = 0; x + i * stride < width; ++x) out[x] = std::max(out[x], src[x + i * stride]);
     }
-  }
+    Grid<float> both = rows;
+    for (int y = 0; y < height; ++y) {
+      float* out = both.cells.data() + static_cast<size_t>(y) * width;
+      for (int i = 1; i < count && y + i * stride < height; ++i) {
+        const float* src = rows.cells.data() + static_cast<size_t>(y + i * stride) * width;
+        for (int x = 0; x < width; ++x) out[x] = std::max(out[x], src[x]);
+      }
+    }
+    return both;
+  };
+  coarse_ = sliding_max(score_, k, 1);
+  block_ = sliding_max(coarse_, k, k);
 }
 
 double LikelihoodField::interpolateDistance(const Eigen::Vector2d& p,
@@ -183,41 +207,81 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
     c.reserve(points.size());
     for (const auto& p : points) c.push_back(g.worldToCell(pose * p));
   }
-  auto sum = [&](const std::vector<Eigen::Vector2i>& c, int dx, int dy, bool coarse) {
+  // Each angle's cell box, so that a shift that keeps every cell inside the field sums without
+  // bounds checks.
+  struct Box {
+    int min_x = std::numeric_limits<int>::max(), min_y = std::numeric_limits<int>::max();
+    int max_x = std::numeric_limits<int>::min(), max_y = std::numeric_limits<int>::min();
+  };
+  std::vector<Box> boxes(cells.size());
+  for (size_t a = 0; a < cells.size(); ++a)
+    for (const auto& cell : cells[a]) {
+      Box& box = boxes[a];
+      box.min_x = std::min(box.min_x, cell.x());
+      box.min_y = std::min(box.min_y, cell.y());
+      box.max_x = std::max(box.max_x, cell.x());
+      box.max_y = std::max(box.max_y, cell.y());
+    }
+  // The mean of the points' `value`s at the shift: at a level of blocks `extent` cells wide, the
+  // bound of the cells below it. Summed in the same order at every level (rounding is monotone,
+  // so bounds stay bounds). A block that starts left of or below the field is bounded by the one
+  // at its edge, which covers the block's part inside.
+  const auto sum = [&](int a, int dx, int dy, int extent, const auto& value) {
+    const Box& box = boxes[static_cast<size_t>(a)];
     double s = 0.0;
-    for (const auto& cell : c) {
-      const int x = cell.x() + dx, y = cell.y() + dy;
-      if (!g.contains(x, y)) continue;
-      s += coarse ? field.coarseScore(x, y) : field.score(x, y);
+    if (box.min_x + dx >= 0 && box.min_y + dy >= 0 && box.max_x + dx < g.width &&
+        box.max_y + dy < g.height) {
+      for (const auto& cell : cells[static_cast<size_t>(a)]) s += value(cell.x() + dx, cell.y() + dy);
+    } else {
+      for (const auto& cell : cells[static_cast<size_t>(a)]) {
+        const int x = cell.x() + dx, y = cell.y() + dy;
+        if (x > -extent && y > -extent && x < g.width && y < g.height)
+          s += value(std::max(x, 0), std::max(y, 0));
+      }
     }
     return static_cast<float>(s / n);
   };
 
-  std::vector<Candidate> candidates;
+  // Best first, level by level (blocks of k^2 cells, of k cells, cells); a block is pruned only
+  // when its bound is below the best score found, so every cell of the best score is reached
+  // and the tie rule (closest to the prior) sees all of them.
+  const auto block = [&field](int x, int y) { return field.blockScore(x, y); };
+  const auto coarse = [&field](int x, int y) { return field.coarseScore(x, y); };
+  const auto cell = [&field](int x, int y) { return field.score(x, y); };
+  const int big = k * k;
+  std::vector<Candidate> blocks;
   for (int a = 0; a < static_cast<int>(cells.size()); ++a)
-    for (int bx = -w; bx <= w; bx += k)
-      for (int by = -w; by <= w; by += k)
-        candidates.push_back({sum(cells[a], bx, by, true), a, bx, by});
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& l, const Candidate& r) { return l.bound > r.bound; });
+    for (int bx = -w; bx <= w; bx += big)
+      for (int by = -w; by <= w; by += big) blocks.push_back({sum(a, bx, by, big, block), a, bx, by});
+  const auto by_bound = [](const Candidate& l, const Candidate& r) { return l.bound > r.bound; };
+  std::sort(blocks.begin(), blocks.end(), by_bound);
   float best = -1.0f;
   int best_a = n_angles, best_x = 0, best_y = 0;
   auto closer_to_prior = [&](int a, int x, int y) {
     return std::abs(a - n_angles) + std::abs(x) + std::abs(y) <
            std::abs(best_a - n_angles) + std::abs(best_x) + std::abs(best_y);
   };
-  for (const Candidate& c : candidates) {
-    if (c.bound < best) break;
-    for (int x = c.bx; x < std::min(c.bx + k, w + 1); ++x)
-      for (int y = c.by; y < std::min(c.by + k, w + 1); ++y) {
-        const float s = sum(cells[c.angle], x, y, false);
-        if (s > best || (s == best && closer_to_prior(c.angle, x, y))) {
-          best = s;
-          best_a = c.angle;
-          best_x = x;
-          best_y = y;
+  std::vector<Candidate> children;
+  for (const Candidate& b : blocks) {
+    if (b.bound < best) break;
+    children.clear();
+    for (int bx = b.bx; bx < std::min(b.bx + big, w + 1); bx += k)
+      for (int by = b.by; by < std::min(b.by + big, w + 1); by += k)
+        children.push_back({sum(b.angle, bx, by, k, coarse), b.angle, bx, by});
+    std::sort(children.begin(), children.end(), by_bound);
+    for (const Candidate& c : children) {
+      if (c.bound < best) break;
+      for (int x = c.bx; x < std::min(c.bx + k, w + 1); ++x)
+        for (int y = c.by; y < std::min(c.by + k, w + 1); ++y) {
+          const float s = sum(c.angle, x, y, 1, cell);
+          if (s > best || (s == best && closer_to_prior(c.angle, x, y))) {
+            best = s;
+            best_a = c.angle;
+            best_x = x;
+            best_y = y;
+          }
         }
-      }
+    }
   }
   const Pose2D discrete{prior.x + best_x * res, prior.y + best_y * res,
                         NormalizeAngle(prior.theta + (best_a - n_angles) * step)};

@@ -19,7 +19,8 @@ struct ScanMatcherOptions {
   double field_max_distance_m = 0.3;
   // Width of the Gaussian that turns a distance into a score in [0, 1].
   double score_sigma_m = 0.05;
-  // Translation blocks of coarse_cells x coarse_cells cells are bounded at once (branch and bound).
+  // Translation blocks of coarse_cells x coarse_cells cells are bounded at once (branch and bound),
+  // and above them blocks of coarse_cells^2 x coarse_cells^2 cells.
   int coarse_cells = 4;
   // Angular step of the search: the smaller of this and field_resolution_m / (farthest point).
   double max_angular_step_rad = 0.01;
@@ -54,8 +55,9 @@ struct SearchWindow {
 class LikelihoodField {
  public:
   // Rasterises `points` (map frame) into a field covering their bounding box grown by `margin_m`
-  // (the search window plus the field's max distance is a good margin). Uses OpenCV's distance
-  // transform. With no points the field is empty (every match against it fails).
+  // (the search window plus the field's max distance is a good margin). The distances are exact
+  // (Euclidean, between cell centres) up to field_max_distance_m, found by stamping each point's
+  // disc of that radius. With no points the field is empty (every match against it fails).
   LikelihoodField(const ScanMatcherOptions& options, const std::vector<Eigen::Vector2d>& points,
                   double margin_m);
 
@@ -67,6 +69,8 @@ class LikelihoodField {
   // Upper bound of score() over the block of coarse_cells x coarse_cells cells whose lower-left
   // cell is (cx, cy).
   float coarseScore(int cx, int cy) const { return coarse_.at(cx, cy); }
+  // The same over the block of coarse_cells^2 x coarse_cells^2 cells (the search's top level).
+  float blockScore(int cx, int cy) const { return block_.at(cx, cy); }
   // Bilinear interpolation of the distance at a world point, with its gradient; returns the max
   // distance (and zero gradient) outside the field.
   double interpolateDistance(const Eigen::Vector2d& p, Eigen::Vector2d* gradient) const;
@@ -80,6 +84,7 @@ class LikelihoodField {
   Grid<float> distance_;
   Grid<float> score_;
   Grid<float> coarse_;
+  Grid<float> block_;
   std::vector<Eigen::Vector2d> points_;
   Grid<int> point_index_;  // a point rasterised into the cell, -1 none
 };

@@ -113,6 +113,102 @@ TEST_F(ScanMatcherTest, DistanceFieldIsExactAtKnownPoints) {
   EXPECT_NEAR(field.interpolateDistance({5.0, 5.0}, &grad), options_.matcher.field_max_distance_m, 1e-9);
 }
 
+TEST_F(ScanMatcherTest, DistanceFieldMatchesABruteForceUpToTheClamp) {
+  // Random points, some on the field's edge (a small margin): every cell's distance is the
+  // Euclidean distance between cell centres to the nearest point's cell, clamped.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 4.0);
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 60; ++i) points.emplace_back(u(rng), 0.5 * u(rng));
+  const LikelihoodField field(options_.matcher, points, 0.12);
+  const GridGeometry& g = field.geometry();
+  const double res = g.resolution_m, max_d = options_.matcher.field_max_distance_m;
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      double best = 1e9;
+      for (const auto& p : points) {
+        const Eigen::Vector2i c = g.worldToCell(p);
+        best = std::min(best, std::hypot(c.x() - x, c.y() - y) * res);
+      }
+      ASSERT_NEAR(field.distance(x, y), std::min(best, max_d), 1e-6) << x << ", " << y;
+      const double d = std::min(best, max_d);
+      const double sigma = options_.matcher.score_sigma_m;
+      ASSERT_NEAR(field.score(x, y), d >= max_d ? 0.0 : std::exp(-d * d / (2 * sigma * sigma)), 1e-6);
+    }
+}
+
+TEST_F(ScanMatcherTest, BlockScoresBoundTheirBlocks) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 3.0);
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 40; ++i) points.emplace_back(u(rng), u(rng));
+  const LikelihoodField field(options_.matcher, points, 0.3);
+  const GridGeometry& g = field.geometry();
+  const int k = options_.matcher.coarse_cells;
+  const auto block_max = [&](int x0, int y0, int size) {
+    float m = 0.0f;
+    for (int y = y0; y < std::min(y0 + size, g.height); ++y)
+      for (int x = x0; x < std::min(x0 + size, g.width); ++x) m = std::max(m, field.score(x, y));
+    return m;
+  };
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      ASSERT_EQ(field.coarseScore(x, y), block_max(x, y, k)) << x << ", " << y;
+      ASSERT_EQ(field.blockScore(x, y), block_max(x, y, k * k)) << x << ", " << y;
+    }
+}
+
+TEST_F(ScanMatcherTest, TheSearchFindsTheBestScoreOfAnExhaustiveSearch) {
+  // With the refinements off the match is the search's discrete optimum: on random scenes it
+  // scores as high as the best of every pose of the search's lattice.
+  options_.matcher.refine_iterations = 0;
+  options_.matcher.point_refine_iterations = 0;
+  options_.matcher.min_inliers = 3;
+  options_.matcher.degeneracy_min_eigenvalue = 0.0;
+  const ScanMatcher matcher(options_.matcher);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), small(-0.2, 0.2);
+  for (int scene = 0; scene < 20; ++scene) {
+    std::vector<Eigen::Vector2d> map_points, scan;
+    for (int i = 0; i < 80; ++i) {
+      // Points on a few random lines (so that normals exist) and some clutter.
+      const Eigen::Vector2d a(u(rng), u(rng)), b(u(rng), u(rng));
+      for (int j = 0; j < 5; ++j) map_points.push_back(a + (b - a) * (j / 40.0));
+    }
+    const Pose2D truth{small(rng), small(rng), small(rng)};
+    for (size_t i = 0; i < map_points.size(); i += 2)
+      scan.push_back(truth.inverse() * map_points[i] + Eigen::Vector2d(small(rng), small(rng)) * 0.1);
+    const LikelihoodField field(options_.matcher, map_points, 1.0);
+    const SearchWindow window{0.5, 0.2};
+    const Pose2D prior{0.0, 0.0, 0.0};
+    const MatchResult m = matcher.Match(field, scan, prior, window);
+    const GridGeometry& g = field.geometry();
+    const auto score_at = [&](const Pose2D& pose) {
+      double s = 0.0;
+      for (const auto& p : scan) {
+        const Eigen::Vector2i c = g.worldToCell(pose * p);
+        if (g.contains(c.x(), c.y())) s += field.score(c.x(), c.y());
+      }
+      return static_cast<float>(s / static_cast<double>(scan.size()));
+    };
+    double max_range = 0.0;
+    for (const auto& p : scan) max_range = std::max(max_range, p.norm());
+    const double res = g.resolution_m;
+    const double step = std::clamp(res / max_range, options_.matcher.min_angular_step_rad,
+                                   options_.matcher.max_angular_step_rad);
+    const int n_angles = static_cast<int>(std::ceil(window.angular_rad / step));
+    const int w = static_cast<int>(std::ceil(window.linear_m / res));
+    float best = -1.0f;
+    for (int a = -n_angles; a <= n_angles; ++a)
+      for (int x = -w; x <= w; ++x)
+        for (int y = -w; y <= w; ++y)
+          best = std::max(best, score_at({x * res, y * res, a * step}));
+    ASSERT_TRUE(m.success) << m.failure;
+    // The match's pose is on the lattice: its cells are those of the best lattice pose.
+    EXPECT_FLOAT_EQ(score_at(m.pose), best) << "scene " << scene;
+  }
+}
+
 }  // namespace
 }  // namespace mapper
 }  // namespace coop_explore
