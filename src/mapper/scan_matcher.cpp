@@ -1,6 +1,7 @@
 #include "coop_explore/mapper/scan_matcher.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -173,6 +174,64 @@ struct Candidate {
   int bx, by;
 };
 
+// The cell box of one angle's points.
+struct Box {
+  int min_x = std::numeric_limits<int>::max(), min_y = std::numeric_limits<int>::max();
+  int max_x = std::numeric_limits<int>::min(), max_y = std::numeric_limits<int>::min();
+};
+
+// out[i] = the mean of value(cell + shifts[i]) over `cells`, for kCount shifts in one pass over
+// the points: each sum adds in point order, as a single sum would (the same result to the bit),
+// and the sums of different shifts do not wait for each other. At a level of blocks `extent`
+// cells wide a block that starts left of or below the field is bounded by the one at its edge,
+// which covers the block's part inside; cells beyond the field add nothing.
+template <int kCount, typename Value>
+void SumShifts(const std::vector<Eigen::Vector2i>& cells, const Box& box, const Eigen::Vector2i* shifts,
+               int extent, const GridGeometry& g, double n, const Value& value, float* out) {
+  double s[kCount] = {};
+  int lo_x = shifts[0].x(), hi_x = lo_x, lo_y = shifts[0].y(), hi_y = lo_y;
+  for (int i = 1; i < kCount; ++i) {
+    lo_x = std::min(lo_x, shifts[i].x());
+    hi_x = std::max(hi_x, shifts[i].x());
+    lo_y = std::min(lo_y, shifts[i].y());
+    hi_y = std::max(hi_y, shifts[i].y());
+  }
+  if (box.min_x + lo_x >= 0 && box.min_y + lo_y >= 0 && box.max_x + hi_x < g.width &&
+      box.max_y + hi_y < g.height) {
+    for (const auto& cell : cells)
+      for (int i = 0; i < kCount; ++i) s[i] += value(cell.x() + shifts[i].x(), cell.y() + shifts[i].y());
+  } else {
+    for (const auto& cell : cells)
+      for (int i = 0; i < kCount; ++i) {
+        const int x = cell.x() + shifts[i].x(), y = cell.y() + shifts[i].y();
+        const bool inside = x > -extent && y > -extent && x < g.width && y < g.height;
+        const float v = value(std::clamp(x, 0, g.width - 1), std::clamp(y, 0, g.height - 1));
+        s[i] += inside ? v : 0.0f;  // + 0.0 leaves a sum unchanged
+      }
+  }
+  for (int i = 0; i < kCount; ++i) out[i] = static_cast<float>(s[i] / n);
+}
+
+constexpr int kMaxShifts = 16;
+
+// SumShifts for `count` <= kMaxShifts shifts (padded to a power of two with copies of the last).
+template <typename Value>
+void SumShifts(const std::vector<Eigen::Vector2i>& cells, const Box& box,
+               std::array<Eigen::Vector2i, kMaxShifts>* shifts, int count, int extent,
+               const GridGeometry& g, double n, const Value& value, float* out) {
+  int padded = 1;
+  while (padded < count) padded *= 2;
+  for (int i = count; i < padded; ++i) (*shifts)[static_cast<size_t>(i)] = (*shifts)[static_cast<size_t>(count - 1)];
+  const Eigen::Vector2i* d = shifts->data();
+  switch (padded) {
+    case 1: return SumShifts<1>(cells, box, d, extent, g, n, value, out);
+    case 2: return SumShifts<2>(cells, box, d, extent, g, n, value, out);
+    case 4: return SumShifts<4>(cells, box, d, extent, g, n, value, out);
+    case 8: return SumShifts<8>(cells, box, d, extent, g, n, value, out);
+    default: return SumShifts<16>(cells, box, d, extent, g, n, value, out);
+  }
+}
+
 }  // namespace
 
 MatchResult ScanMatcher::Match(const LikelihoodField& field,
@@ -209,10 +268,6 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
   }
   // Each angle's cell box, so that a shift that keeps every cell inside the field sums without
   // bounds checks.
-  struct Box {
-    int min_x = std::numeric_limits<int>::max(), min_y = std::numeric_limits<int>::max();
-    int max_x = std::numeric_limits<int>::min(), max_y = std::numeric_limits<int>::min();
-  };
   std::vector<Box> boxes(cells.size());
   for (size_t a = 0; a < cells.size(); ++a)
     for (const auto& cell : cells[a]) {
@@ -222,37 +277,38 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
       box.max_x = std::max(box.max_x, cell.x());
       box.max_y = std::max(box.max_y, cell.y());
     }
-  // The mean of the points' `value`s at the shift: at a level of blocks `extent` cells wide, the
-  // bound of the cells below it. Summed in the same order at every level (rounding is monotone,
-  // so bounds stay bounds). A block that starts left of or below the field is bounded by the one
-  // at its edge, which covers the block's part inside.
-  const auto sum = [&](int a, int dx, int dy, int extent, const auto& value) {
-    const Box& box = boxes[static_cast<size_t>(a)];
-    double s = 0.0;
-    if (box.min_x + dx >= 0 && box.min_y + dy >= 0 && box.max_x + dx < g.width &&
-        box.max_y + dy < g.height) {
-      for (const auto& cell : cells[static_cast<size_t>(a)]) s += value(cell.x() + dx, cell.y() + dy);
-    } else {
-      for (const auto& cell : cells[static_cast<size_t>(a)]) {
-        const int x = cell.x() + dx, y = cell.y() + dy;
-        if (x > -extent && y > -extent && x < g.width && y < g.height)
-          s += value(std::max(x, 0), std::max(y, 0));
-      }
-    }
-    return static_cast<float>(s / n);
-  };
-
   // Best first, level by level (blocks of k^2 cells, of k cells, cells); a block is pruned only
   // when its bound is below the best score found, so every cell of the best score is reached
-  // and the tie rule (closest to the prior) sees all of them.
+  // and the tie rule (closest to the prior) sees all of them. Bounds stay bounds: every level
+  // sums in the same order, and rounding is monotone.
   const auto block = [&field](int x, int y) { return field.blockScore(x, y); };
   const auto coarse = [&field](int x, int y) { return field.coarseScore(x, y); };
   const auto cell = [&field](int x, int y) { return field.score(x, y); };
   const int big = k * k;
+  std::array<Eigen::Vector2i, kMaxShifts> shifts;
+  float sums[kMaxShifts];
+  // The shifts of one block's sub-blocks `size` wide from (x0, y0), up to `w`, x outer, at most
+  // kMaxShifts at a time: visit(shifts, count) after each batch.
+  const auto for_shifts = [&](int x0, int y0, int span, int size, const auto& visit) {
+    int count = 0;
+    for (int x = x0; x < std::min(x0 + span, w + 1); x += size)
+      for (int y = y0; y < std::min(y0 + span, w + 1); y += size) {
+        shifts[static_cast<size_t>(count++)] = {x, y};
+        if (count == kMaxShifts) {
+          visit(count);
+          count = 0;
+        }
+      }
+    if (count > 0) visit(count);
+  };
   std::vector<Candidate> blocks;
   for (int a = 0; a < static_cast<int>(cells.size()); ++a)
-    for (int bx = -w; bx <= w; bx += big)
-      for (int by = -w; by <= w; by += big) blocks.push_back({sum(a, bx, by, big, block), a, bx, by});
+    for_shifts(-w, -w, 2 * w + 1, big, [&](int count) {
+      const std::array<Eigen::Vector2i, kMaxShifts> at = shifts;
+      SumShifts(cells[static_cast<size_t>(a)], boxes[static_cast<size_t>(a)], &shifts, count, big, g, n,
+                block, sums);
+      for (int i = 0; i < count; ++i) blocks.push_back({sums[i], a, at[static_cast<size_t>(i)].x(), at[static_cast<size_t>(i)].y()});
+    });
   const auto by_bound = [](const Candidate& l, const Candidate& r) { return l.bound > r.bound; };
   std::sort(blocks.begin(), blocks.end(), by_bound);
   float best = -1.0f;
@@ -264,16 +320,24 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
   std::vector<Candidate> children;
   for (const Candidate& b : blocks) {
     if (b.bound < best) break;
+    const std::vector<Eigen::Vector2i>& angle_cells = cells[static_cast<size_t>(b.angle)];
+    const Box& box = boxes[static_cast<size_t>(b.angle)];
     children.clear();
-    for (int bx = b.bx; bx < std::min(b.bx + big, w + 1); bx += k)
-      for (int by = b.by; by < std::min(b.by + big, w + 1); by += k)
-        children.push_back({sum(b.angle, bx, by, k, coarse), b.angle, bx, by});
+    for_shifts(b.bx, b.by, big, k, [&](int count) {
+      const std::array<Eigen::Vector2i, kMaxShifts> at = shifts;
+      SumShifts(angle_cells, box, &shifts, count, k, g, n, coarse, sums);
+      for (int i = 0; i < count; ++i)
+        children.push_back({sums[i], b.angle, at[static_cast<size_t>(i)].x(), at[static_cast<size_t>(i)].y()});
+    });
     std::sort(children.begin(), children.end(), by_bound);
     for (const Candidate& c : children) {
       if (c.bound < best) break;
-      for (int x = c.bx; x < std::min(c.bx + k, w + 1); ++x)
-        for (int y = c.by; y < std::min(c.by + k, w + 1); ++y) {
-          const float s = sum(c.angle, x, y, 1, cell);
+      for_shifts(c.bx, c.by, k, 1, [&](int count) {
+        const std::array<Eigen::Vector2i, kMaxShifts> at = shifts;
+        SumShifts(angle_cells, box, &shifts, count, 1, g, n, cell, sums);
+        for (int i = 0; i < count; ++i) {
+          const float s = sums[i];
+          const int x = at[static_cast<size_t>(i)].x(), y = at[static_cast<size_t>(i)].y();
           if (s > best || (s == best && closer_to_prior(c.angle, x, y))) {
             best = s;
             best_a = c.angle;
@@ -281,6 +345,7 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
             best_y = y;
           }
         }
+      });
     }
   }
   const Pose2D discrete{prior.x + best_x * res, prior.y + best_y * res,
