@@ -189,6 +189,10 @@ template <int kCount, typename Value>
 void SumShifts(const std::vector<Eigen::Vector2i>& cells, const Box& box, const Eigen::Vector2i* shifts,
                int extent, const GridGeometry& g, double n, const Value& value, float* out) {
   double s[kCount] = {};
+  if (cells.empty()) {  // no point lands in the field at any shift (the box would be inverted)
+    for (int i = 0; i < kCount; ++i) out[i] = 0.0f;
+    return;
+  }
   int lo_x = shifts[0].x(), hi_x = lo_x, lo_y = shifts[0].y(), hi_y = lo_y;
   for (int i = 1; i < kCount; ++i) {
     lo_x = std::min(lo_x, shifts[i].x());
@@ -258,13 +262,21 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
   const int k = options_.coarse_cells;
   const double n = static_cast<double>(points.size());
 
-  // Cells of the points rotated by each candidate angle, at the prior translation.
+  // Cells of the points rotated by each candidate angle, at the prior translation. The search
+  // shifts them by at most w cells, and a bound looks up to k^2 - 1 cells left and below: a
+  // point farther outside the field adds nothing at any shift (its sums are the same without it)
+  // and is left out, so that the others sum without bounds checks more often.
+  const int reach = w + k * k;
   std::vector<std::vector<Eigen::Vector2i>> cells(2 * n_angles + 1);
   for (int a = -n_angles; a <= n_angles; ++a) {
     const Pose2D pose{prior.x, prior.y, prior.theta + a * step};
     auto& c = cells[a + n_angles];
     c.reserve(points.size());
-    for (const auto& p : points) c.push_back(g.worldToCell(pose * p));
+    for (const auto& p : points) {
+      const Eigen::Vector2i cell = g.worldToCell(pose * p);
+      if (cell.x() > -reach && cell.y() > -reach && cell.x() < g.width + w && cell.y() < g.height + w)
+        c.push_back(cell);
+    }
   }
   // Each angle's cell box, so that a shift that keeps every cell inside the field sums without
   // bounds checks.
