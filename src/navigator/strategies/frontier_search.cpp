@@ -178,10 +178,9 @@ bool PartOfLongFrontier(const Costmap& costmap, const std::vector<int>& cells,
 
 }  // namespace
 
-std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
-                                     const std::vector<int>& candidates,
-                                     const FrontierSearchOptions& options) {
-  assert(from_robot.geometry == costmap.geometry);
+std::vector<std::vector<int>> ConnectFrontierCells(const Costmap& costmap,
+                                                   const std::vector<int>& candidates,
+                                                   const FrontierSearchOptions& options) {
   const GridGeometry& g = costmap.geometry;
   assert(std::is_sorted(candidates.begin(), candidates.end()));
   // Per candidate: grouped yet. Neighbours are looked up in the sorted candidates (no grid-sized
@@ -191,26 +190,19 @@ std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResu
     const auto it = std::lower_bound(candidates.begin(), candidates.end(), cell);
     return it != candidates.end() && *it == cell ? it - candidates.begin() : -1;
   };
-
   const int neighbours = options.connectivity == 4 ? 4 : 8;
-  const auto by_cost = [&](int a, int b) {
-    const uint32_t ca = from_robot.cost[static_cast<size_t>(a)];
-    const uint32_t cb = from_robot.cost[static_cast<size_t>(b)];
-    return ca != cb ? ca < cb : a < b;
-  };
-
-  std::vector<Frontier> frontiers;
+  std::vector<std::vector<int>> groups;
   std::vector<int> stack;
-  // Each group is the connected set of its seed; its cells are sorted by cost below.
+  // Each group is the connected set of its seed.
   for (size_t k = 0; k < candidates.size(); ++k) {
     if (grouped[k]) continue;
-    Frontier f;
+    std::vector<int> cells;
     grouped[k] = 1;
     stack.assign(1, candidates[k]);
     while (!stack.empty()) {
       const int cell = stack.back();
       stack.pop_back();
-      f.cells.push_back(cell);
+      cells.push_back(cell);
       const int cx = g.cellX(cell), cy = g.cellY(cell);
       for (int k = 0; k < neighbours; ++k) {
         const int nx = cx + kDx[k], ny = cy + kDy[k];
@@ -222,10 +214,28 @@ std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResu
         stack.push_back(next);
       }
     }
-    f.size_m = static_cast<double>(f.cells.size()) * g.resolution_m;
-    if (f.size_m + 1e-9 < options.min_frontier_size_m &&
-        !PartOfLongFrontier(costmap, f.cells, options))
+    const double size_m = static_cast<double>(cells.size()) * g.resolution_m;
+    if (size_m + 1e-9 < options.min_frontier_size_m && !PartOfLongFrontier(costmap, cells, options))
       continue;
+    groups.push_back(std::move(cells));
+  }
+  return groups;
+}
+
+std::vector<Frontier> OrderFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
+                                     std::vector<std::vector<int>> groups) {
+  assert(from_robot.geometry == costmap.geometry);
+  const GridGeometry& g = costmap.geometry;
+  const auto by_cost = [&](int a, int b) {
+    const uint32_t ca = from_robot.cost[static_cast<size_t>(a)];
+    const uint32_t cb = from_robot.cost[static_cast<size_t>(b)];
+    return ca != cb ? ca < cb : a < b;
+  };
+  std::vector<Frontier> frontiers;
+  for (std::vector<int>& cells : groups) {
+    Frontier f;
+    f.cells = std::move(cells);
+    f.size_m = static_cast<double>(f.cells.size()) * g.resolution_m;
     std::sort(f.cells.begin(), f.cells.end(), by_cost);
     f.closest_cell = f.cells.front();
     f.travel_cost = from_robot.cost[static_cast<size_t>(f.closest_cell)];
@@ -244,6 +254,12 @@ std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResu
     first += static_cast<int>(f.cells.size());
   }
   return frontiers;
+}
+
+std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
+                                     const std::vector<int>& candidates,
+                                     const FrontierSearchOptions& options) {
+  return OrderFrontiers(costmap, from_robot, ConnectFrontierCells(costmap, candidates, options));
 }
 
 }  // namespace coop_explore

@@ -37,6 +37,13 @@ std::vector<T> AtFrontierCells(const StrategyInput& in, const std::vector<T>& gr
   return values;
 }
 
+bool Blacklisted(const GridGeometry& g, const std::vector<BlacklistedPoint>& blacklist, int cell) {
+  const Eigen::Vector2d p = g.indexToWorld(cell);
+  for (const BlacklistedPoint& b : blacklist)
+    if ((p - b.point).norm() <= b.radius_m) return true;
+  return false;
+}
+
 // Removes frontier cells near blacklisted points; keeps the remaining order and fixes the
 // derived fields. Returns how many cells were removed.
 int ApplyBlacklist(const GridGeometry& g, const std::vector<BlacklistedPoint>& blacklist,
@@ -47,12 +54,7 @@ int ApplyBlacklist(const GridGeometry& g, const std::vector<BlacklistedPoint>& b
   for (Frontier& f : *frontiers) {
     const size_t before = f.cells.size();
     f.cells.erase(std::remove_if(f.cells.begin(), f.cells.end(),
-                                 [&](int cell) {
-                                   const Eigen::Vector2d p = g.indexToWorld(cell);
-                                   for (const BlacklistedPoint& b : blacklist)
-                                     if ((p - b.point).norm() <= b.radius_m) return true;
-                                   return false;
-                                 }),
+                                 [&](int cell) { return Blacklisted(g, blacklist, cell); }),
                   f.cells.end());
     removed += static_cast<int>(before - f.cells.size());
     if (f.cells.empty()) continue;
@@ -133,11 +135,33 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
   const std::vector<int> candidates =
       FindFrontierCells(costmap, ws.reachable, options.frontier_search.map_border_is_frontier);
   const WavefrontResult& own = ws.own;
-  if (!candidates.empty())
-    Wave(&ws.wavefront, {{in.robot_cell, robot_id, 0}}, candidates, kUnreached - 1, &ws.own);
-  else
+  std::vector<std::vector<int>> groups =
+      ConnectFrontierCells(costmap, candidates, options.frontier_search);
+  if (candidates.empty()) {
     ws.own.geometry = costmap.geometry;  // no frontier cell to group: the wave is not read
-  in.frontiers = GroupFrontiers(costmap, own, candidates, options.frontier_search);
+  } else if (needs.all_frontier_costs) {
+    Wave(&ws.wavefront, {{in.robot_cell, robot_id, 0}}, candidates, kUnreached - 1, &ws.own);
+  } else {
+    // Only the first frontier: the wave stops once every cell cheaper than some frontier cell
+    // that counts (in a frontier, not blacklisted) is settled. That cell's frontier is then the
+    // first, with its closest cell (least cost, then index) and cost exact.
+    std::vector<int> counted;
+    for (const std::vector<int>& cells : groups)
+      for (const int cell : cells)
+        if (!Blacklisted(costmap.geometry, blacklist, cell)) counted.push_back(cell);
+    std::sort(counted.begin(), counted.end());
+    const auto reached_one = [&](uint64_t bound) {
+      for (const int cell : counted)
+        if (ws.own.cost[static_cast<size_t>(cell)] < bound) return true;
+      return false;
+    };
+    if (!counted.empty())
+      Wave(&ws.wavefront, {{in.robot_cell, robot_id, 0}}, counted, kUnreached - 1, &ws.own, false,
+           {}, reached_one);
+    else
+      Wave(&ws.wavefront, {{in.robot_cell, robot_id, 0}}, candidates, kUnreached - 1, &ws.own);
+  }
+  in.frontiers = OrderFrontiers(costmap, own, std::move(groups));
   in.blacklisted_cell_count = ApplyBlacklist(costmap.geometry, blacklist, own, &in.frontiers);
   int first = 0;
   for (Frontier& f : in.frontiers) {

@@ -21,7 +21,11 @@ class BuiltinStrategy : public ExplorationStrategy {
 // IV.A: the frontier cell nearest by travel distance (the first frontier's closest cell).
 class NearestFrontierStrategy : public BuiltinStrategy {
  public:
-  StrategyNeeds needs() const override { return {}; }
+  StrategyNeeds needs() const override {
+    StrategyNeeds needs;
+    needs.all_frontier_costs = false;  // the first frontier is the answer
+    return needs;
+  }
   StrategyDecision decide(const StrategyInput& input) override;
   std::string name() const override { return "nearest_frontier"; }
 };

@@ -65,6 +65,14 @@ std::vector<int> FindFrontierCells(const Costmap& costmap, const std::vector<uin
 std::vector<Frontier> GroupFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
                                      const std::vector<int>& frontier_cells,
                                      const FrontierSearchOptions& options);
+// The two halves of GroupFrontiers: the connected sets of `frontier_cells` that pass the size
+// rule (no costs needed), then the frontiers they make, ordered by `from_robot`'s costs (cells
+// it did not reach come last, by index).
+std::vector<std::vector<int>> ConnectFrontierCells(const Costmap& costmap,
+                                                   const std::vector<int>& frontier_cells,
+                                                   const FrontierSearchOptions& options);
+std::vector<Frontier> OrderFrontiers(const Costmap& costmap, const WavefrontResult& from_robot,
+                                     std::vector<std::vector<int>> groups);
 
 // True if `cell` is a frontier cell by the rule above (the reachability test aside).
 bool IsFrontierCell(const Costmap& costmap, int cell, bool map_border_is_frontier);

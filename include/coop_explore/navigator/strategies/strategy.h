@@ -45,6 +45,12 @@ struct StrategyNeeds {
   // then smaller grid index) that this robot owns is known; cells of greater own cost may then
   // read this robot as owner. Off (the default, e.g. for plugins): multiwave_owner is complete.
   bool until_decided = false;
+  // The own travel cost of every frontier cell. Off (nearest frontier): the own wave stops at
+  // the first frontier, whose closest cell and travel_cost are exact. Every frontier is still
+  // listed with all its cells, but cells beyond the wave read kUnreached in own_cost and come
+  // last in their frontier (by index), and frontiers beyond it come last, with travel_cost
+  // kUnreached (by their smallest cell index).
+  bool all_frontier_costs = true;
 };
 
 // Everything a decision may read, built once per decision by BuildStrategyInput and passed
@@ -161,7 +167,8 @@ struct StrategyWorkspace {
   WavefrontResult other;  // the multiwave, team and target waves, one after the other
 };
 // The waves stop as soon as they have what the input needs: the own wave once it has settled
-// every frontier cell (the reachable cells are found first, by Wavefront::markReachable); the
+// every frontier cell (the reachable cells are found first, by Wavefront::markReachable), or
+// without all_frontier_costs once it has settled the first frontier's closest cell; the
 // target waves once they have settled every frontier cell (one wave per distinct target cell);
 // the team waves (MinPos) also at each frontier's travel_cost; the MultiWave runs from the
 // teammates only (the own costs are the own wave's) and stops at each frontier cell's own cost.

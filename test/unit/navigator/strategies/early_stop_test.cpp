@@ -201,5 +201,82 @@ TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
   EXPECT_GT(locks, 0);
 }
 
+// Without all_frontier_costs (nearest frontier) the own wave grows only until it holds a
+// frontier: on long corridors with openings into the unknown far apart, specks below the
+// minimum size and blacklisted openings near the robot (so that the wave must grow, some of
+// them several times), the first frontier and the decision are those of the full wave, and so
+// is the frontier list but for the costs beyond the first.
+TEST(EarlyStop, TheNearestFrontierNeedsTheWaveOnlyUpToIt) {
+  std::mt19937 rng(23);
+  StrategyWorkspace workspace;
+  const auto nearest = testing::Configured("nearest_frontier");
+  StrategyNeeds near_only = nearest->needs();
+  ASSERT_FALSE(near_only.all_frontier_costs);
+  const StrategyNeeds all;
+  int compared = 0, grown = 0, cut = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int width = 150 + 23 * trial;
+    std::vector<std::string> rows(7, std::string(static_cast<size_t>(width), '.'));
+    for (auto& row : rows) row.front() = row.back() = '#';
+    rows.front() = rows.back() = std::string(static_cast<size_t>(width), '#');
+    std::uniform_int_distribution<int> x_of(1, width - 2);
+    for (int k = 0; k < 2 + trial % 4; ++k) {  // openings 1 to 3 cells wide into the unknown
+      const int x = x_of(rng), len = 1 + k % 3;
+      for (int i = x; i < std::min(x + len, width - 1); ++i) rows[k % 2 == 0 ? 0 : 6][static_cast<size_t>(i)] = '?';
+    }
+    for (int k = 0; k < 30; ++k) rows[1 + k % 5][static_cast<size_t>(x_of(rng))] = '#';  // clutter
+    Costmap c = testing::MakeCostmap(rows);
+    for (uint16_t& p : c.penalty)
+      if (p != kBlocked) p = static_cast<uint16_t>(rng() % 4 == 0 ? 100 * (rng() % 3) : 0);
+    StrategyInputOptions options = testing::TestInputOptions();
+    if (trial % 2 == 1) options.frontier_search.min_frontier_size_m = 1.5;  // 1-cell specks out
+    int robot_x = x_of(rng);
+    while (c.penalty[c.geometry.index(robot_x, 3)] == kBlocked) robot_x = x_of(rng);
+    const Pose2D pose = testing::PoseAt(c, robot_x, 3);
+    std::vector<BlacklistedPoint> blacklist;
+    const StrategyInput probe = BuildStrategyInput(c, 0, pose, {}, 0.0, all, options);
+    if (probe.frontiers.empty()) continue;
+    if (trial % 3 == 0)  // the nearest opening is blacklisted: the wave must grow past it
+      blacklist.push_back({c.geometry.indexToWorld(probe.frontiers.front().closest_cell), 2.5});
+    const StrategyInput full = BuildStrategyInput(c, 0, pose, {}, 0.0, all, options, blacklist);
+    const StrategyInput early =
+        BuildStrategyInput(c, 0, pose, {}, 0.0, near_only, options, blacklist, &workspace);
+    const std::string what = "trial " + std::to_string(trial);
+    ASSERT_EQ(early.frontiers.size(), full.frontiers.size()) << what;
+    EXPECT_EQ(early.blacklisted_cell_count, full.blacklisted_cell_count) << what;
+    if (full.frontiers.empty()) continue;
+    EXPECT_EQ(early.frontiers.front().closest_cell, full.frontiers.front().closest_cell) << what;
+    EXPECT_EQ(early.frontiers.front().travel_cost, full.frontiers.front().travel_cost) << what;
+    // Every frontier is listed; those the wave reached with their full costs, in order.
+    std::vector<std::vector<int>> early_sets, full_sets;
+    for (size_t f = 0; f < full.frontiers.size(); ++f) {
+      const Frontier& e = early.frontiers[f];
+      if (e.travel_cost != kUnreached) {
+        EXPECT_EQ(e.travel_cost, full.frontiers[f].travel_cost) << what;
+        EXPECT_EQ(e.closest_cell, full.frontiers[f].closest_cell) << what;
+      } else {
+        ++cut;
+      }
+      std::vector<int> a = e.cells, b = full.frontiers[f].cells;
+      std::sort(a.begin(), a.end());
+      std::sort(b.begin(), b.end());
+      early_sets.push_back(a);
+      full_sets.push_back(b);
+    }
+    std::sort(early_sets.begin(), early_sets.end());
+    std::sort(full_sets.begin(), full_sets.end());
+    EXPECT_EQ(early_sets, full_sets) << what;
+    grown += full.frontiers.front().travel_cost > 160 * kStraightStep;
+    const StrategyDecision a = nearest->decide(early), b = nearest->decide(full);
+    EXPECT_EQ(a.kind, b.kind) << what;
+    EXPECT_EQ(a.target_cell, b.target_cell) << what;
+    EXPECT_EQ(a.reason, b.reason) << what;
+    ++compared;
+  }
+  EXPECT_GT(compared, 30);
+  EXPECT_GT(grown, 3);  // the first step did not reach the nearest frontier
+  EXPECT_GT(cut, 10);   // and the wave stopped short of farther ones
+}
+
 }  // namespace
 }  // namespace coop_explore
