@@ -18,7 +18,7 @@ footprint_free_radius_m: 0.25  # [m] the cells within this radius of each keyfra
 matcher_field_resolution_m: 0.05  # [m] cell size of the likelihood field scans are matched against
 matcher_field_max_distance_m: 0.3  # [m] distances to the nearest map point are clamped here (farther points are outliers)
 matcher_score_sigma_m: 0.05  # [m] width of the Gaussian turning a distance into a match score
-matcher_coarse_cells: 4  # [cells] block size of the branch-and-bound translation bounds
+matcher_coarse_cells: 4  # [cells] block size k of the branch-and-bound translation bounds (two levels: k^2, then k cells)
 matcher_max_angular_step_rad: 0.01  # [rad] largest angular search step
 matcher_min_angular_step_rad: 0.002  # [rad] smallest angular search step
 matcher_refine_iterations: 10  # [1] Gauss-Newton iterations after the discrete search
