@@ -323,7 +323,8 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
     });
   const auto by_bound = [](const Candidate& l, const Candidate& r) { return l.bound > r.bound; };
   std::sort(blocks.begin(), blocks.end(), by_bound);
-  float best = -1.0f;
+  float best = window.min_score > 0.0 ? static_cast<float>(window.min_score) : -1.0f;
+  bool found = false;
   int best_a = n_angles, best_x = 0, best_y = 0;
   auto closer_to_prior = [&](int a, int x, int y) {
     return std::abs(a - n_angles) + std::abs(x) + std::abs(y) <
@@ -350,7 +351,8 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
         for (int i = 0; i < count; ++i) {
           const float s = sums[i];
           const int x = at[static_cast<size_t>(i)].x(), y = at[static_cast<size_t>(i)].y();
-          if (s > best || (s == best && closer_to_prior(c.angle, x, y))) {
+          if (s > best || (found && s == best && closer_to_prior(c.angle, x, y))) {
+            found = true;
             best = s;
             best_a = c.angle;
             best_x = x;
@@ -359,6 +361,10 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
         }
       });
     }
+  }
+  if (!found) {
+    result.failure = "no pose in the window scores above " + std::to_string(window.min_score);
+    return result;
   }
   const Pose2D discrete{prior.x + best_x * res, prior.y + best_y * res,
                         NormalizeAngle(prior.theta + (best_a - n_angles) * step)};

@@ -206,6 +206,18 @@ TEST_F(ScanMatcherTest, TheSearchFindsTheBestScoreOfAnExhaustiveSearch) {
     ASSERT_TRUE(m.success) << m.failure;
     // The match's pose is on the lattice: its cells are those of the best lattice pose.
     EXPECT_FLOAT_EQ(score_at(m.pose), best) << "scene " << scene;
+    // A minimum score below the best prunes but finds the same pose; above it, the match fails.
+    SearchWindow pruned = window;
+    pruned.min_score = best - 0.05;
+    const MatchResult p = matcher.Match(field, scan, prior, pruned);
+    ASSERT_TRUE(p.success) << p.failure;
+    EXPECT_EQ(p.pose.x, m.pose.x);
+    EXPECT_EQ(p.pose.y, m.pose.y);
+    EXPECT_EQ(p.pose.theta, m.pose.theta);
+    pruned.min_score = best + 0.01;
+    const MatchResult none = matcher.Match(field, scan, prior, pruned);
+    EXPECT_FALSE(none.success);
+    EXPECT_THAT(none.failure, ::testing::HasSubstr("scores above"));
   }
 }
 
