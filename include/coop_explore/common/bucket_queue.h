@@ -1,6 +1,7 @@
 #ifndef COOP_EXPLORE_COMMON_BUCKET_QUEUE_H_
 #define COOP_EXPLORE_COMMON_BUCKET_QUEUE_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
