@@ -300,7 +300,8 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
   std::array<Eigen::Vector2i, kMaxShifts> shifts;
   float sums[kMaxShifts];
   // The shifts of one block's sub-blocks `size` wide from (x0, y0), up to `w`, x outer, at most
-  // kMaxShifts at a time: visit(shifts, count) after each batch.
+  // kMaxShifts at a time: visit(count) after each batch, with the batch in shifts[0, count)
+  // (SumShifts pads only the entries after those).
   const auto for_shifts = [&](int x0, int y0, int span, int size, const auto& visit) {
     int count = 0;
     for (int x = x0; x < std::min(x0 + span, w + 1); x += size)
@@ -316,10 +317,9 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
   std::vector<Candidate> blocks;
   for (int a = 0; a < static_cast<int>(cells.size()); ++a)
     for_shifts(-w, -w, 2 * w + 1, big, [&](int count) {
-      const std::array<Eigen::Vector2i, kMaxShifts> at = shifts;
       SumShifts(cells[static_cast<size_t>(a)], boxes[static_cast<size_t>(a)], &shifts, count, big, g, n,
                 block, sums);
-      for (int i = 0; i < count; ++i) blocks.push_back({sums[i], a, at[static_cast<size_t>(i)].x(), at[static_cast<size_t>(i)].y()});
+      for (int i = 0; i < count; ++i) blocks.push_back({sums[i], a, shifts[static_cast<size_t>(i)].x(), shifts[static_cast<size_t>(i)].y()});
     });
   const auto by_bound = [](const Candidate& l, const Candidate& r) { return l.bound > r.bound; };
   std::sort(blocks.begin(), blocks.end(), by_bound);
@@ -337,20 +337,18 @@ MatchResult ScanMatcher::Match(const LikelihoodField& field,
     const Box& box = boxes[static_cast<size_t>(b.angle)];
     children.clear();
     for_shifts(b.bx, b.by, big, k, [&](int count) {
-      const std::array<Eigen::Vector2i, kMaxShifts> at = shifts;
       SumShifts(angle_cells, box, &shifts, count, k, g, n, coarse, sums);
       for (int i = 0; i < count; ++i)
-        children.push_back({sums[i], b.angle, at[static_cast<size_t>(i)].x(), at[static_cast<size_t>(i)].y()});
+        children.push_back({sums[i], b.angle, shifts[static_cast<size_t>(i)].x(), shifts[static_cast<size_t>(i)].y()});
     });
     std::sort(children.begin(), children.end(), by_bound);
     for (const Candidate& c : children) {
       if (c.bound < best) break;
       for_shifts(c.bx, c.by, k, 1, [&](int count) {
-        const std::array<Eigen::Vector2i, kMaxShifts> at = shifts;
-        SumShifts(angle_cells, box, &shifts, count, 1, g, n, cell, sums);
+          SumShifts(angle_cells, box, &shifts, count, 1, g, n, cell, sums);
         for (int i = 0; i < count; ++i) {
           const float s = sums[i];
-          const int x = at[static_cast<size_t>(i)].x(), y = at[static_cast<size_t>(i)].y();
+          const int x = shifts[static_cast<size_t>(i)].x(), y = shifts[static_cast<size_t>(i)].y();
           if (s > best || (found && s == best && closer_to_prior(c.angle, x, y))) {
             found = true;
             best = s;

@@ -48,8 +48,8 @@ struct ScanMatcherOptions {
 struct SearchWindow {
   double linear_m = 0.3;
   double angular_rad = 0.2;
-  // The search prunes every pose that cannot score above this (a block's bound at or below it),
-  // and the match fails when no pose of the search lattice does: for a caller that rejects low
+  // The search prunes every block whose bound is below this and takes only poses scoring above
+  // it; the match fails when no pose of the search lattice does: for a caller that rejects low
   // scores anyway, most of a hopeless search is skipped. 0: every match returns its best pose.
   double min_score = 0.0;
 };

@@ -149,7 +149,6 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     for (const std::vector<int>& cells : groups)
       for (const int cell : cells)
         if (!Blacklisted(costmap.geometry, blacklist, cell)) counted.push_back(cell);
-    std::sort(counted.begin(), counted.end());
     const auto reached_one = [&](uint64_t bound) {
       for (const int cell : counted)
         if (ws.own.cost[static_cast<size_t>(cell)] < bound) return true;
