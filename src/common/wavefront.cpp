@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstring>
 
 namespace coop_explore {
 namespace {
@@ -40,6 +41,7 @@ Wavefront::Wavefront() : ring_(kRingSize), ring_size_(kRingSize, 0) {
 void Wavefront::setGrid(const GridGeometry& geometry, const std::vector<uint16_t>& penalty) {
   assert(penalty.size() == static_cast<size_t>(geometry.size()));
   geometry_ = geometry;
+  runs_ready_ = false;
   const int width = geometry.width, height = geometry.height;
   const size_t n = static_cast<size_t>(geometry.size());
   graph_.resize(n);
@@ -218,34 +220,74 @@ void Wavefront::passBounds(uint64_t base) {
   }
 }
 
+void Wavefront::buildRuns() {
+  const int width = geometry_.width, height = geometry_.height;
+  runs_.clear();
+  row_first_run_.assign(static_cast<size_t>(height) + 1, 0);
+  // Four cells per 64-bit word where possible: all blocked (every lane 0xffff) or none (no lane
+  // 0xffff) skips the word at once; most of a map is long stretches of one or the other.
+  constexpr uint64_t kOnes = 0x0001000100010001ull, kHighs = 0x8000800080008000ull;
+  const auto word_at = [](const uint16_t* p) {
+    uint64_t word;
+    std::memcpy(&word, p, sizeof(word));
+    return word;
+  };
+  const auto any_blocked = [&](uint64_t word) {
+    const uint64_t inverted = ~word;  // a blocked lane is 0 here
+    return ((inverted - kOnes) & ~inverted & kHighs) != 0;
+  };
+  for (int y = 0; y < height; ++y) {
+    row_first_run_[static_cast<size_t>(y)] = static_cast<int32_t>(runs_.size());
+    const uint16_t* const row = graph_.data() + static_cast<size_t>(y) * width;
+    int x = 0;
+    while (x < width) {
+      while (x + 4 <= width && word_at(row + x) == ~uint64_t{0}) x += 4;
+      while (x < width && row[x] == kBlocked) ++x;
+      if (x == width) break;
+      const int begin = x;
+      while (x + 4 <= width && !any_blocked(word_at(row + x))) x += 4;
+      while (x < width && row[x] != kBlocked) ++x;
+      runs_.push_back({y, begin, x});
+    }
+  }
+  row_first_run_[static_cast<size_t>(height)] = static_cast<int32_t>(runs_.size());
+  runs_ready_ = true;
+}
+
 int Wavefront::markReachable(int cell, std::vector<uint8_t>* reachable) {
   const int width = geometry_.width, height = geometry_.height;
   reachable->assign(graph_.size(), 0);
   if (cell < 0 || static_cast<size_t>(cell) >= graph_.size() || graph_[cell] == kBlocked) return 0;
+  if (!runs_ready_) buildRuns();
+  const auto row_runs = [this](int y) {
+    return std::make_pair(runs_.begin() + row_first_run_[static_cast<size_t>(y)],
+                          runs_.begin() + row_first_run_[static_cast<size_t>(y) + 1]);
+  };
+  // The run holding `cell`: the last of its row that begins at or before it.
+  const int cy = cell / width, cx = cell % width;
+  const auto [first, last] = row_runs(cy);
+  const auto holder = std::upper_bound(first, last, cx, [](int x, const Run& r) { return x < r.begin; }) - 1;
+  run_seen_.assign(runs_.size(), 0);
   uint8_t* const mark = reachable->data();
-  const uint16_t* const graph = graph_.data();
   int count = 0;
-  fill_stack_.assign(1, cell);
+  fill_stack_.assign(1, static_cast<int32_t>(holder - runs_.begin()));
+  run_seen_[static_cast<size_t>(fill_stack_.back())] = 1;
   while (!fill_stack_.empty()) {
-    const int seed = fill_stack_.back();
+    const Run run = runs_[static_cast<size_t>(fill_stack_.back())];
     fill_stack_.pop_back();
-    if (mark[seed]) continue;
-    // The passable unmarked span of the seed's row, marked at once.
-    const int row = seed / width * width;
-    int left = seed, right = seed;
-    while (left > row && graph[left - 1] != kBlocked && !mark[left - 1]) --left;
-    while (right < row + width - 1 && graph[right + 1] != kBlocked && !mark[right + 1]) ++right;
-    std::fill(mark + left, mark + right + 1, uint8_t{1});
-    count += right - left + 1;
-    // One seed per passable unmarked run next to the span in the rows below and above.
-    for (const int offset : {-width, width}) {
-      const int y = row / width + (offset < 0 ? -1 : 1);
+    const size_t row_start = static_cast<size_t>(run.row) * width;
+    std::fill(mark + row_start + run.begin, mark + row_start + run.end, uint8_t{1});
+    count += run.end - run.begin;
+    // 4-connected: the runs of the rows below and above that share a column with this one.
+    for (const int y : {run.row - 1, run.row + 1}) {
       if (y < 0 || y >= height) continue;
-      bool in_run = false;
-      for (int c = left + offset; c <= right + offset; ++c) {
-        const bool open = graph[c] != kBlocked && !mark[c];
-        if (open && !in_run) fill_stack_.push_back(c);
-        in_run = open;
+      const auto [begin, end] = row_runs(y);
+      for (auto it = std::upper_bound(begin, end, run.begin, [](int x, const Run& r) { return x < r.end; });
+           it != end && it->begin < run.end; ++it) {
+        const size_t index = static_cast<size_t>(it - runs_.begin());
+        if (run_seen_[index]) continue;
+        run_seen_[index] = 1;
+        fill_stack_.push_back(static_cast<int32_t>(index));
       }
     }
   }

@@ -140,8 +140,9 @@ class Wavefront {
   // Sets (*reachable)[i] = 1 for every cell a wave from `cell` reaches with no bound and 0 for
   // all others (resized to the grid), and returns their count: the passable cells 4-connected
   // to `cell` (a diagonal step needs both axis neighbours passable, so diagonals connect nothing
-  // that axis steps do not). A blocked or outside `cell` reaches nothing. A scanline fill: a few
-  // ns per cell, several times cheaper than the wave itself.
+  // that axis steps do not). A blocked or outside `cell` reaches nothing. A search over the
+  // grid's runs of passable cells per row (found once per setGrid()), not over cells: the cells
+  // are touched only to mark them, far cheaper than the wave itself.
   int markReachable(int cell, std::vector<uint8_t>* reachable);
 
  private:
@@ -172,7 +173,19 @@ class Wavefront {
   size_t next_bound_ = 0;
   // Gives up, before the bucket of costs from `base`, the settle cells whose bound is below it.
   void passBounds(uint64_t base);
-  std::vector<int32_t> fill_stack_;  // markReachable's seeds
+  // markReachable's graph: the maximal runs of passable cells of each row, by row and then
+  // column; row y's are runs_[row_first_run_[y] .. row_first_run_[y + 1]). Built on demand.
+  struct Run {
+    int32_t row;
+    int32_t begin;  // first column
+    int32_t end;    // one past the last column
+  };
+  void buildRuns();
+  bool runs_ready_ = false;
+  std::vector<Run> runs_;
+  std::vector<int32_t> row_first_run_;
+  std::vector<uint8_t> run_seen_;
+  std::vector<int32_t> fill_stack_;  // markReachable's runs to visit
   bool stop_at_once_ = false;
   std::vector<int>* settled_ = nullptr;  // recompute(): where run<> lists the settled cells
   size_t settled_cap_ = 0;  // beyond this many the list is dropped (a full reset is cheaper)
