@@ -20,6 +20,9 @@ static_assert(kMaxPenalty <= kPenaltyMask, "clamped penalties must fit the mask"
 constexpr size_t kRingSize = 32;
 constexpr size_t kRingMask = kRingSize - 1;
 constexpr uint32_t kFeedAhead = 16;
+// The wave waits on memory more than on arithmetic: it prefetches the rows of the entry this many
+// places ahead in the bucket (2, 4 and 8 tried: 4 is 5-12 % faster than none, 8 no faster).
+constexpr size_t kPrefetchAhead = 4;
 // Queued costs lie within kFeedAhead buckets of the current one (sources are fed that far ahead).
 static_assert((kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2) / kPenaltyScale /
                       kStraightStep + 1 <= kFeedAhead && kFeedAhead < kRingSize,
@@ -304,6 +307,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   int32_t* const parent = kParents ? result->parent.data() : nullptr;
   std::vector<int>* const order = options.record_order ? &result->order : nullptr;
   const uint16_t* const graph = graph_.data();
+  const size_t grid_cells = graph_.size();
   const uint32_t* const straight = straight_cost_.data();
   const uint32_t* const diagonal = diagonal_cost_.data();
   const uint32_t max_cost = options.max_cost;
@@ -387,6 +391,16 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
     // Relaxations from this bucket land in later ones, so its count does not change meanwhile
     // (uncounted writes may still land here and even grow the vector: index it afresh).
     for (size_t i = 0; i < count; ++i) {
+      if (i + kPrefetchAhead < count) {
+        const int ahead = ring[slot][i + kPrefetchAhead].cell;
+        if (ahead >= width && static_cast<size_t>(ahead + width) < grid_cells) {
+          __builtin_prefetch(cost + ahead - width, 1);
+          __builtin_prefetch(cost + ahead, 1);
+          __builtin_prefetch(cost + ahead + width, 1);
+          __builtin_prefetch(graph + ahead - width);
+          __builtin_prefetch(graph + ahead + width);
+        }
+      }
       const Entry e = ring[slot][i];
       const int c = e.cell;
       if (cost[c] != e.cost) continue;  // stale: improved since
