@@ -344,7 +344,14 @@ class SimulatorNode {
       const auto process = processes_.find(node);
       return NodeRuns(process != processes_.end() ? process->second : node);
     };
+    ros::WallTime last = start;
     while (!sync_.MayAdvanceTo(next_ns) && ros::ok() && !paused_) {
+      // Which kind of node the clock waits for (the last part of its name: operator, mapper,
+      // ...), for the report below: what to make faster for a faster run.
+      const ros::WallTime now = ros::WallTime::now();
+      for (const std::string& node : sync_.Holding(next_ns))
+        waited_for_[node.substr(node.rfind('/') + 1)] += (now - last).toSec();
+      last = now;
       std::vector<std::string> slow;
       for (const std::string& node :
            sync_.DropSilent(next_ns, ros::WallTime::now().toSec(), alive, &slow))
@@ -359,8 +366,12 @@ class SimulatorNode {
     }
     waited_s_ += (ros::WallTime::now() - start).toSec();
     if (sim_->time_s() >= next_wait_report_s_) {
-      ROS_INFO("simulator: lockstep: at %.0f s (sim) waited %.1f s (wall) for the nodes so far, "
-               "%zu nodes in step", sim_->time_s(), waited_s_, sync_.ActiveCount());
+      std::string by_kind;
+      for (const auto& [kind, waited_s] : waited_for_)
+        by_kind += (by_kind.empty() ? "" : ", ") + kind + " " + std::to_string(std::lround(waited_s)) + " s";
+      ROS_INFO("simulator: lockstep: at %.0f s (sim) waited %.1f s (wall) for the nodes so far "
+               "(held by: %s; several at once count for each), %zu nodes in step", sim_->time_s(),
+               waited_s_, by_kind.c_str(), sync_.ActiveCount());
       next_wait_report_s_ = sim_->time_s() + 60.0;
     }
     return !paused_;
@@ -470,6 +481,7 @@ class SimulatorNode {
   const uint64_t clock_every_steps_;
   uint64_t clock_published_step_ = ~0ull;
   double waited_s_ = 0.0, next_wait_report_s_ = 60.0;
+  std::map<std::string, double> waited_for_;  // wall s the clock waited, by kind of node holding it
   ros::Publisher clock_pub_, map_pub_, starts_pub_;
   std::vector<Publishers> publishers_;
   std::vector<ros::Subscriber> cmd_subs_;
