@@ -20,8 +20,9 @@ static_assert(kMaxPenalty <= kPenaltyMask, "clamped penalties must fit the mask"
 constexpr size_t kRingSize = 32;
 constexpr size_t kRingMask = kRingSize - 1;
 constexpr uint32_t kFeedAhead = 16;
-// The wave waits on memory more than on arithmetic: it prefetches the rows of the entry this many
-// places ahead in the bucket (2, 4 and 8 tried: 4 is 5-12 % faster than none, 8 no faster).
+// On grids larger than the caches the wave prefetches the rows of the entry this many places ahead
+// in the bucket (2, 4 and 8 tried: 4 is 4-19 % faster than none, 8 no faster; on a grid that
+// fits in L2 the wave is no faster per cell, so the rest of its cost is the relaxations).
 constexpr size_t kPrefetchAhead = 4;
 // Queued costs lie within kFeedAhead buckets of the current one (sources are fed that far ahead).
 static_assert((kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2) / kPenaltyScale /

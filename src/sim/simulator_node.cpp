@@ -344,14 +344,10 @@ class SimulatorNode {
       const auto process = processes_.find(node);
       return NodeRuns(process != processes_.end() ? process->second : node);
     };
-    ros::WallTime last = start;
     while (!sync_.MayAdvanceTo(next_ns) && ros::ok() && !paused_) {
       // Which kind of node the clock waits for (the last part of its name: operator, mapper,
       // ...), for the report below: what to make faster for a faster run.
-      const ros::WallTime now = ros::WallTime::now();
-      for (const std::string& node : sync_.Holding(next_ns))
-        waited_for_[node.substr(node.rfind('/') + 1)] += (now - last).toSec();
-      last = now;
+      const std::vector<std::string> holding = sync_.Holding(next_ns);
       std::vector<std::string> slow;
       for (const std::string& node :
            sync_.DropSilent(next_ns, ros::WallTime::now().toSec(), alive, &slow))
@@ -362,7 +358,10 @@ class SimulatorNode {
       for (const std::string& node : slow)
         ROS_WARN("simulator: lockstep: %s made no progress for %.1f s (wall) at %.3f s (sim) but "
                  "still runs: waiting on", node.c_str(), sync_.options().timeout_s, sim_->time_s());
+      const ros::WallTime before = ros::WallTime::now();
       queue->callAvailable(ros::WallDuration(0.001));
+      const double step_s = (ros::WallTime::now() - before).toSec();
+      for (const std::string& node : holding) waited_for_[node.substr(node.rfind('/') + 1)] += step_s;
     }
     waited_s_ += (ros::WallTime::now() - start).toSec();
     if (sim_->time_s() >= next_wait_report_s_) {
