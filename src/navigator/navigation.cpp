@@ -31,6 +31,7 @@ std::vector<std::string> NavigationOptions::Validate() const {
   if (!(yield_search_m > 0.0 && yield_search_m <= 50.0)) p.push_back("yield_search_m must be in (0, 50]");
   if (!(yield_max_s >= 0.0)) p.push_back("yield_max_s must be >= 0");
   if (max_yields < 0) p.push_back("max_yields must be >= 0");
+  if (!(yield_stall_s > 0.0)) p.push_back("yield_stall_s must be > 0");
   if (!(departure_clearance_m >= 0.0)) p.push_back("departure_clearance_m must be >= 0");
   if (!(departure_max_wait_s >= 0.0)) p.push_back("departure_max_wait_s must be >= 0");
   for (const std::string& s : planner.Validate()) p.push_back("planner: " + s);
@@ -152,6 +153,11 @@ bool KnownFreeAlong(const Costmap& costmap, const Pose2D& pose, double direction
   return true;
 }
 
+// How far the first half of a recovery backs off (or drives ahead).
+double BackOffM(const NavigationOptions& o) {
+  return o.recovery_backoff_fraction * o.follower.max_linear_velocity_mps * 0.5 * o.recovery_duration_s;
+}
+
 double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < line.size(); ++i) {
@@ -253,11 +259,19 @@ bool Navigation::rightOfWayOnTheWay() const {
 void Navigation::startYield(double now_s, const Pose2D& pose, const Costmap& costmap,
                             const std::vector<Eigen::Vector2d>& other_robots) {
   yield_start_s_ = now_s;
+  // The way ahead: where the teammates with right of way come from, and what they must clear.
+  yield_ahead_ = wayAhead(pose, options_.yield_search_m);
+  findRefuge(now_s, pose, costmap, other_robots);
+}
+
+void Navigation::findRefuge(double now_s, const Pose2D& pose, const Costmap& costmap,
+                            const std::vector<Eigen::Vector2d>& other_robots) {
+  yield_progress_s_ = now_s;
+  yield_best_remaining_m_ = std::numeric_limits<double>::infinity();
+  yield_backoff_until_s_.reset();
   const GridGeometry& g = costmap.geometry;
   const int start = g.worldToIndex(pose.translation());
-  // The way ahead: where the teammates with right of way come from, and what they must clear.
-  std::vector<Eigen::Vector2d>& ahead = yield_ahead_;
-  ahead = wayAhead(pose, options_.yield_search_m);
+  const std::vector<Eigen::Vector2d>& ahead = yield_ahead_;
   follower_.clear();
   if (start < 0) return;
   // The ways of the teammates with right of way to their targets, as far as a refuge could be.
@@ -307,6 +321,55 @@ void Navigation::startYield(double now_s, const Pose2D& pose, const Costmap& cos
   for (const int cell : ExtractPath(wave, best_cell)) refuge.push_back(g.indexToWorld(cell));
   follower_.setPath(refuge, std::nullopt);
   followed_segment_ = 0;
+}
+
+bool Navigation::canBackOff(const Costmap& costmap, const Pose2D& pose,
+                            const std::vector<Eigen::Vector2d>& other_robots) const {
+  return !TeammateBehind(pose, other_robots) &&
+         KnownFreeAlong(costmap, pose, -1.0, BackOffM(options_), options_.planner.robot_clearance_radius_m,
+                        options_.recovery_half_width_m);
+}
+
+bool Navigation::yieldStep(double now_s, const Pose2D& pose, const Costmap& costmap,
+                           const std::vector<Eigen::Vector2d>& other_robots, NavigationStep* step) {
+  if (!rightOfWayOnTheWay() || now_s - *yield_start_s_ >= options_.yield_max_s) return false;
+  step->status = NavigationStatus::kRecovering;
+  step->reason = "yielding to a teammate";
+  if (yield_backoff_until_s_) {
+    if (now_s < *yield_backoff_until_s_ && canBackOff(costmap, pose, other_robots)) {
+      step->command.velocity = -options_.recovery_backoff_fraction;
+      step->reason = "yielding to a teammate: backing off (the refuge is out of reach)";
+      return true;
+    }
+    findRefuge(now_s, pose, costmap, other_robots);
+    step->path_changed = true;
+  }
+  bool at_refuge = false;
+  if (follower_.hasPath()) {
+    const FollowerOutput out = follower_.update(pose, narrowAhead(costmap, pose));
+    followed_segment_ = out.segment;
+    step->carrot = out.carrot;
+    at_refuge = out.reached;
+    if (!out.reached) step->command = out.command;
+    if (out.remaining_m < yield_best_remaining_m_ - options_.min_progress_m) {
+      yield_best_remaining_m_ = out.remaining_m;
+      yield_progress_s_ = now_s;
+    }
+  }
+  if (at_refuge || now_s - yield_progress_s_ <= options_.yield_stall_s) return true;
+  // Stalled on the way to the refuge, or no refuge: standing in the way helps nobody. Where it
+  // cannot back off, a refuge from here again (the teammates have moved meanwhile).
+  step->path_changed = true;
+  if (!canBackOff(costmap, pose, other_robots)) {
+    findRefuge(now_s, pose, costmap, other_robots);
+    return true;
+  }
+  yield_backoff_until_s_ = now_s + 0.5 * options_.recovery_duration_s;
+  follower_.clear();  // out of reach from here: looked for again after the back-off
+  step->command = MotionCommand();
+  step->command.velocity = -options_.recovery_backoff_fraction;
+  step->reason = "yielding to a teammate: backing off (the refuge is out of reach)";
+  return true;
 }
 
 NavigationStep Navigation::abort(const std::string& reason) {
@@ -380,19 +443,16 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   }
 
   if (yield_start_s_) {
-    if (rightOfWayOnTheWay() && now_s - *yield_start_s_ < options_.yield_max_s) {
-      step.status = NavigationStatus::kRecovering;
-      step.reason = "yielding to a teammate";
-      if (follower_.hasPath()) {
-        const FollowerOutput out = follower_.update(pose, narrowAhead(costmap, pose));
-        followed_segment_ = out.segment;
-        step.carrot = out.carrot;
-        if (!out.reached) step.command = out.command;
-      }
-      return step;
-    }
-    // The way is clear (or the wait is over): back to the goal.
+    if (yieldStep(now_s, pose, costmap, other_robots, &step)) return step;
+    // The way is clear (or the wait is over, or the yield stalled): back to the goal. A yield
+    // that worked (the teammates passed) does not count against max_yields, which is there for
+    // teammates that do not clear the way (navigator_door: a robot that had yielded three times
+    // to teammates that passed met the next one face to face in the door, could not yield, and
+    // both waited for each other until a recovery, 70 s).
+    if (!rightOfWayOnTheWay()) --yields_;
+    step = NavigationStep();
     yield_start_s_.reset();
+    yield_backoff_until_s_.reset();
     follower_.clear();
     last_plan_s_ = -std::numeric_limits<double>::infinity();
     last_progress_s_ = now_s;
@@ -436,19 +496,16 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     const double elapsed = now_s - *recovery_start_s_;
     // The laser does not see behind the robot: never back off into a teammate there, nor over
     // ground the map does not know as free.
-    const double backoff_m = options_.recovery_backoff_fraction * options_.follower.max_linear_velocity_mps *
-                             0.5 * options_.recovery_duration_s;
-    const double extent = options_.planner.robot_clearance_radius_m, side = options_.recovery_half_width_m;
     // Between the jambs of a door (its own cell narrow) a rectangular body cannot turn: turning
     // there towards the path wedges it askew, and askew it can move neither back nor ahead
     // (hospital runs: robots sat in a door for 400-740 s). The recovery drives straight on out
     // of the narrow part, for its whole length if need be, and turns only where there is room.
     const bool straight = elapsed < 0.5 * options_.recovery_duration_s || narrowAt(costmap, pose.translation());
-    if (straight && !TeammateBehind(pose, other_robots) &&
-        KnownFreeAlong(costmap, pose, -1.0, backoff_m, extent, side)) {
+    if (straight && canBackOff(costmap, pose, other_robots)) {
       step.command.velocity = -options_.recovery_backoff_fraction;
       step.reason = "recovery: backing off";
-    } else if (straight && KnownFreeAlong(costmap, pose, 1.0, backoff_m, extent, side)) {
+    } else if (straight && KnownFreeAlong(costmap, pose, 1.0, BackOffM(options_), options_.planner.robot_clearance_radius_m,
+                                          options_.recovery_half_width_m)) {
       // Cannot back off (a wall, a teammate or unseen ground behind): out ahead instead, where
       // the laser sees. A robot in a door that cannot turn between the jambs gets out of it
       // before it turns (hospital runs: one sat in a door from 67 s to 900 s, turning only).
@@ -469,13 +526,17 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
              rightOfWayAhead(pose)) {
     ++yields_;
     startYield(now_s, pose, costmap, other_robots);
+    step.path_changed = true;  // the way to the refuge
     step.status = NavigationStatus::kRecovering;
     step.reason = "yielding to a teammate";
     return step;
   } else if (now_s - last_progress_s_ > options_.progress_timeout_s && waits_ < options_.max_yields &&
-             teammateAhead(pose, other_robots)) {
+             teammateAhead(pose, other_robots) && !rightOfWayAhead(pose)) {
     // Queued behind a teammate (or one that has to give way is still clearing it): waiting is
-    // progress of the team; the clock restarts, max_yields times per goal.
+    // progress of the team; the clock restarts, max_yields times per goal. Not for a teammate
+    // with right of way (this robot has yielded max_yields times): that one waits for this one
+    // to clear the way, so the recovery backs off (navigator_door: two robots face to face in
+    // the door waited for each other three times 15 s).
     ++waits_;
     last_progress_s_ = now_s;
     step.reason = "waiting for a teammate ahead";

@@ -42,15 +42,24 @@ struct NavigationOptions {
   // yield_clearance_m from those teammates, not in a narrow passage) and waits there until they are
   // farther than yield_radius_m from its way ahead (the path it had, from where it stopped, up to
   // yield_search_m), at most yield_max_s, then replans to its goal; at most max_yields
-  // times per goal (a teammate parked next to the way must not hold it forever). A robot without
+  // times per goal that the teammates did not clear the way (a teammate parked next to the way
+  // must not hold it forever). A robot without
   // progress for progress_timeout_s with any teammate on its way ahead within yield_radius_m is queued, not
-  // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin.
+  // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin; not
+  // for one with right of way (after max_yields, it is waiting for this robot to clear the way).
   double yield_after_s = 3.0;
   double yield_radius_m = 2.0;
   double yield_clearance_m = 1.5;
   double yield_search_m = 4.0;
   double yield_max_s = 30.0;
   int max_yields = 3;
+  // A yielding robot that gets no min_progress_m closer to its refuge for yield_stall_s (a
+  // teammate beside it blocks the turn, or there is no refuge) is standing in the way: it backs
+  // straight off (as a recovery does, over ground known free with no teammate behind) for half
+  // of recovery_duration_s and looks for a refuge again from there; where it cannot back off it
+  // looks again from where it is (navigator_door in CI: two robots side by side yielding at a
+  // door stood still for the whole yield_max_s, blocking the one in the door).
+  double yield_stall_s = 5.0;
   // Robots packed together (at the team's start) leave in turn, in DepartureOrder: until its
   // first goal is under way, a robot holds while a teammate that leaves before it is within
   // departure_clearance_m, at most departure_max_wait_s. Robots 1 m apart can each turn in place
@@ -193,6 +202,17 @@ class Navigation {
   // Starts yielding: the path to the refuge (empty: wait where the robot is).
   void startYield(double now_s, const Pose2D& pose, const Costmap& costmap,
                   const std::vector<Eigen::Vector2d>& other_robots);
+  // Looks for a refuge from `pose` for the yield under way (startYield's search; the way ahead
+  // and the yield's start stay).
+  void findRefuge(double now_s, const Pose2D& pose, const Costmap& costmap,
+                  const std::vector<Eigen::Vector2d>& other_robots);
+  // One cycle of a yield under way; false when the yield is over.
+  bool yieldStep(double now_s, const Pose2D& pose, const Costmap& costmap,
+                 const std::vector<Eigen::Vector2d>& other_robots, NavigationStep* step);
+  // Whether a straight back-off of half a recovery is possible: no teammate right behind, the
+  // ground it covers known free.
+  bool canBackOff(const Costmap& costmap, const Pose2D& pose,
+                  const std::vector<Eigen::Vector2d>& other_robots) const;
 
   const NavigationOptions options_;
   Planner planner_;
@@ -210,6 +230,9 @@ class Navigation {
   std::vector<Eigen::Vector2d> right_of_way_targets_;
   std::optional<double> yield_start_s_;
   std::vector<Eigen::Vector2d> yield_ahead_;  // the way ahead when the yield started
+  double yield_best_remaining_m_ = 0.0;       // the least distance left to the refuge so far
+  double yield_progress_s_ = 0.0;             // when the robot last got closer to the refuge
+  std::optional<double> yield_backoff_until_s_;  // a stalled yield backs off until then
   int yields_ = 0;
   int waits_ = 0;  // progress timeouts excused by a teammate ahead
   std::vector<Eigen::Vector2d> depart_first_;

@@ -483,6 +483,119 @@ TEST(StillnessTracker, CountsFromWhereTheTeammateSettled) {
   EXPECT_EQ(still.stillFor(2, 14.0), 0.0);
 }
 
+// navigator_door's deadlock (a clean-clone CI run): two robots side by side 0.8 m apart at the
+// mouth of a door both yielded to a teammate in the door and stood still. Their refuges are not
+// the cause: each keeps off the other's body (south and north, 1.5 m).
+TEST_F(NavigationTest, TheRefugesOfRobotsYieldingSideBySideKeepOffEachOther) {
+  OccupancyGrid world = testing::Room(14.0, 10.0, 0.05);
+  FillBox(&world, 6.95, 0.0, 7.05, 10.0, kOccupied);
+  FillBox(&world, 6.9, 3.3, 7.1, 4.7, kFree);
+  const Costmap costmap = BuildCostmap(world, CostmapOptions{});
+  const Eigen::Vector2d in_door(7.36, 3.95), its_target(11.0, 4.0);
+  const Pose2D a{8.19, 3.55, M_PI}, b{8.10, 4.35, M_PI};
+  for (const auto& [self, other] : {std::make_pair(a, b), std::make_pair(b, a)}) {
+    Navigation nav(options_);
+    NavigationGoal goal;
+    goal.position = {2.0, 4.0};
+    double now = 0.0;
+    ASSERT_TRUE(nav.start(goal, costmap, self, {}, now).ok());
+    nav.setRightOfWay({in_door}, {its_target});
+    const std::vector<Eigen::Vector2d> team = {in_door, other.translation()};
+    for (; now < options_.yield_after_s + 0.5 && !nav.yielding(); now += kDt)
+      nav.update(now, self, costmap, false, team);
+    ASSERT_TRUE(nav.yielding());
+    ASSERT_FALSE(nav.path().empty()) << "no refuge";
+    double closest = 1e9;
+    for (const Eigen::Vector2d& p : nav.path()) closest = std::min(closest, (p - other.translation()).norm());
+    EXPECT_GT(closest, 0.6) << "from (" << self.x << ", " << self.y << "): the refuge passes through the teammate";
+  }
+}
+
+// A yielding robot that cannot get to its refuge (held here: the turn blocked by a teammate
+// beside it) backs straight off, then looks for a refuge again, instead of standing in the way
+// for yield_max_s; with a teammate right behind it (no back-off) it looks again from there.
+TEST_F(NavigationTest, AStalledYieldBacksOffAndLooksAgain) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  const Eigen::Vector2d teammate(4.3, 1.5);  // in the door's other mouth, coming this way
+  const auto run = [&](const std::vector<Eigen::Vector2d>& others, double* backoff_s, double* end_s,
+                       int* refuges) {
+    Navigation nav(options_);
+    const Pose2D pose{6.2, 1.5, M_PI};
+    NavigationGoal goal;
+    goal.position = {2.0, 1.5};
+    double now = 0.0;
+    EXPECT_TRUE(nav.start(goal, costmap, pose, {}, now).ok());
+    nav.setRightOfWay({teammate});
+    std::vector<Eigen::Vector2d> team = others;
+    team.push_back(teammate);
+    *backoff_s = *end_s = -1.0;
+    *refuges = 0;
+    bool was_yielding = false;
+    for (; now < 2.0 * options_.yield_max_s; now += kDt) {
+      const NavigationStep step = nav.update(now, pose, costmap, false, team);
+      if (was_yielding && !nav.yielding()) {
+        *end_s = now;
+        break;
+      }
+      was_yielding = nav.yielding();
+      if (step.command.velocity < 0.0 && *backoff_s < 0.0) *backoff_s = now;
+      *refuges += nav.yielding() && step.path_changed && !nav.path().empty();
+    }
+  };
+  double backoff_s, end_s;
+  int refuges;
+  run({}, &backoff_s, &end_s, &refuges);
+  const double stalled_s = options_.yield_after_s + options_.yield_stall_s;
+  EXPECT_GT(backoff_s, stalled_s - 0.5);
+  EXPECT_LT(backoff_s, stalled_s + 1.0);
+  EXPECT_GE(refuges, 2);  // looked again after the back-off
+  // Still yielding until yield_max_s: the teammate is on the way.
+  EXPECT_GT(end_s, options_.yield_max_s);
+  run({{7.2, 1.5}}, &backoff_s, &end_s, &refuges);  // a teammate right behind
+  EXPECT_LT(backoff_s, 0.0);
+  EXPECT_GE(refuges, 2);  // looked again from where it stands
+  EXPECT_GT(end_s, options_.yield_max_s);
+}
+
+// max_yields bounds the yields that did not work (the teammate never cleared the way), not the
+// ones after which it passed: a robot that met teammates with right of way one after another
+// must still make way for the next one.
+TEST_F(NavigationTest, OnlyYieldsThatTimedOutCountAgainstMaxYields) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  const Eigen::Vector2d teammate(4.3, 1.5);
+  const Pose2D pose{6.2, 1.5, M_PI};  // held: blocked
+  NavigationGoal goal;
+  goal.position = {2.0, 1.5};
+  const auto yields_within = [&](Navigation* nav, double* now, double seconds) {
+    for (const double end = *now + seconds; *now < end; *now += kDt) {
+      nav->update(*now, pose, costmap, false, {teammate});
+      if (nav->yielding()) return true;
+    }
+    return false;
+  };
+  {
+    Navigation nav(options_);
+    double now = 0.0;
+    ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now).ok());
+    for (int k = 0; k < options_.max_yields + 2; ++k) {
+      nav.setRightOfWay({teammate});
+      ASSERT_TRUE(yields_within(&nav, &now, options_.yield_after_s + 1.0)) << "encounter " << k;
+      nav.setRightOfWay({});  // it passed
+      nav.update(now += kDt, pose, costmap, false, {});
+      ASSERT_FALSE(nav.yielding());
+    }
+  }
+  Navigation nav(options_);
+  double now = 0.0;
+  ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now).ok());
+  nav.setRightOfWay({teammate});  // it never passes
+  for (int k = 0; k < options_.max_yields; ++k) {
+    ASSERT_TRUE(yields_within(&nav, &now, options_.yield_after_s + 1.0)) << "yield " << k;
+    while (nav.yielding() && now < 1000.0) nav.update(now += kDt, pose, costmap, false, {teammate});
+  }
+  EXPECT_FALSE(yields_within(&nav, &now, options_.yield_after_s + 1.0));
+}
+
 // From the outside in: in a corner triangle (the test worlds' starts) the robot in the corner,
 // boxed in by the two others, goes last; in a row the middle one; apart, by id.
 TEST(DepartureOrder, TheLeastCrowdedLeavesFirst) {
