@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstdlib>
 #include <cstring>
 
 namespace coop_explore {
@@ -20,6 +21,22 @@ static_assert(kMaxPenalty <= kPenaltyMask, "clamped penalties must fit the mask"
 constexpr size_t kRingSize = 32;
 constexpr size_t kRingMask = kRingSize - 1;
 constexpr uint32_t kFeedAhead = 16;
+// Towards a goal (WavefrontOptions::goal_cell) the buckets hold cost + heuristic, the heuristic
+// being kGoalAxisWeight times the Manhattan distance to the goal in cells: an axis step changes
+// it by 457 (of 1000), a diagonal by at most 914 (of 1414), so cost + heuristic grows by at
+// least 500 per step (consistent, and below the octile distance: admissible), and buckets 500
+// wide cannot improve each other either. Not the full octile distance: a step straight towards
+// the goal would add nothing, and only one-key buckets (a heap's order) would be exact. It is a
+// sum of a column's and a row's term: two table lookups per neighbour.
+constexpr uint32_t kGoalBucket = 500;
+constexpr uint32_t kGoalAxisWeight = 457;
+static_assert(kStraightStep - kGoalAxisWeight >= kGoalBucket && kDiagonalStep - 2 * kGoalAxisWeight >= kGoalBucket,
+              "every step must add a bucket's width to cost + heuristic");
+constexpr size_t kGoalRingSize = 64;
+constexpr size_t kGoalRingMask = kGoalRingSize - 1;
+static_assert((kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2) / kPenaltyScale / kGoalBucket +
+                      2 < kGoalRingSize,
+              "the goal ring must span the dearest step plus the heuristic's change");
 // On grids larger than the caches the wave prefetches the rows of the entry this many places ahead
 // in the bucket (2, 4 and 8 tried: 4 is 4-19 % faster than none, 8 no faster; on a grid that
 // fits in L2 the wave is no faster per cell, so the rest of its cost is the relaxations).
@@ -35,7 +52,7 @@ inline uint32_t Unless(uint16_t p) { return p == kBlocked ? kUnreached : 0u; }
 
 }  // namespace
 
-Wavefront::Wavefront() : ring_(kRingSize), ring_size_(kRingSize, 0) {
+Wavefront::Wavefront() : ring_(kGoalRingSize), ring_size_(kGoalRingSize, 0) {
   for (uint16_t p = 0; p < straight_cost_.size(); ++p) {
     straight_cost_[p] = WavefrontStepCost(kStraightStep, p);
     diagonal_cost_[p] = WavefrontStepCost(kDiagonalStep, p);
@@ -148,7 +165,10 @@ void Wavefront::run(const std::vector<WavefrontSource>& sources, const Wavefront
       std::sort(bounds_.begin(), bounds_.end());
     }
     stop_at_once_ = !options.settle_cells.empty() && settle_remaining_ == 0;
-    if (multi)
+    const bool towards_goal = options.goal_cell >= 0 && static_cast<size_t>(options.goal_cell) < n && !multi;
+    if (towards_goal)
+      options.record_parents ? run<false, true, true>(options, result) : run<false, false, true>(options, result);
+    else if (multi)
       options.record_parents ? run<true, true>(options, result) : run<true, false>(options, result);
     else
       options.record_parents ? run<false, true>(options, result) : run<false, false>(options, result);
@@ -298,42 +318,61 @@ int Wavefront::markReachable(int cell, std::vector<uint8_t>* reachable) {
   return count;
 }
 
-template <bool kMulti, bool kParents>
+template <bool kMulti, bool kParents, bool kGoal>
 void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   const int width = geometry_.width;
+  constexpr uint32_t kBucketWidth = kGoal ? kGoalBucket : kStraightStep;
+  constexpr size_t kMask = kGoal ? kGoalRingMask : kRingMask;
+  if (kGoal) {  // the heuristic's column and row terms (kGoalBucket)
+    const int goal_x = options.goal_cell % width, goal_y = options.goal_cell / width;
+    heuristic_x_.resize(static_cast<size_t>(width));
+    heuristic_y_.resize(static_cast<size_t>(geometry_.height));
+    for (int x = 0; x < width; ++x) heuristic_x_[static_cast<size_t>(x)] = kGoalAxisWeight * static_cast<uint32_t>(std::abs(x - goal_x));
+    for (int y = 0; y < geometry_.height; ++y)
+      heuristic_y_[static_cast<size_t>(y)] = kGoalAxisWeight * static_cast<uint32_t>(std::abs(y - goal_y));
+  }
+  const uint32_t* const heuristic_x = heuristic_x_.data();
+  const uint32_t* const heuristic_y = heuristic_y_.data();
+  const auto heuristic = [heuristic_x, heuristic_y](int x, int y) -> uint32_t { return heuristic_x[x] + heuristic_y[y]; };
   uint32_t* const cost = result->cost.data();
   // Multi-source: the source's position in the list while running (it decides ties). One
   // source: not written here (compute() fills it).
   int32_t* const label = result->label.data();
   int32_t* const parent = kParents ? result->parent.data() : nullptr;
-  std::vector<int>* const order = options.record_order ? &result->order : nullptr;
+  // Towards a goal the buckets are not by cost: no order.
+  std::vector<int>* const order = options.record_order && !kGoal ? &result->order : nullptr;
   const uint16_t* const graph = graph_.data();
   const size_t grid_cells = graph_.size();
   const uint32_t* const straight = straight_cost_.data();
   const uint32_t* const diagonal = diagonal_cost_.data();
   const uint32_t max_cost = options.max_cost;
-  const int stop_cell = options.stop_cell;
+  const int stop_cell = kGoal ? options.goal_cell : options.stop_cell;
   const std::function<bool(uint64_t)>& stop_before = options.stop_before;
   size_t pending = 0;
   std::vector<Entry>* const ring = ring_.data();
   uint32_t* const ring_size = ring_size_.data();
 
-  // Appends (c, cell) to its bucket; counted only if `keep` (branch-free for the plain wave).
-  const auto push = [&](uint32_t c, int cell, bool keep) {
-    const size_t b = (c / kStraightStep) & kRingMask;
+  // Appends (c, cell) to the bucket of c + h (h: the heuristic at `cell` towards a goal, else 0);
+  // counted only if `keep` (branch-free for the plain wave).
+  const auto push = [&](uint32_t c, uint32_t h, int cell, bool keep) {
+    const size_t b = ((c + h) / kBucketWidth) & kMask;
     std::vector<Entry>& bucket = ring[b];
     if (ring_size[b] == bucket.size()) bucket.resize(2 * bucket.size() + 64);
     bucket[ring_size[b]] = {c, cell};
     ring_size[b] += keep;
     pending += keep;
   };
-  // `owner`: the source position of the wave arriving (several sources).
-  const auto relax = [&](int next, uint32_t candidate, int cell, int32_t owner) {
+  // The settled cell's coordinates, towards a goal.
+  int cx = 0, cy = 0;
+  // `owner`: the source position of the wave arriving (several sources); (dx, dy): the step from
+  // the settled cell (for the heuristic at `next`, towards a goal: computed only on improvement).
+  const auto relax = [&](int next, uint32_t candidate, int cell, int32_t owner, int dx, int dy) {
     uint32_t& t = cost[next];
+    const auto h = [&]() -> uint32_t { return kGoal ? heuristic(cx + dx, cy + dy) : 0; };
     if (!kMulti && !kParents) {
       if (candidate < t) {
         t = candidate;
-        push(candidate, next, true);
+        push(candidate, h(), next, true);
       }
       return;
     }
@@ -341,7 +380,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       t = candidate;
       if (kMulti) label[next] = owner;
       if (kParents) parent[next] = cell;
-      push(candidate, next, true);
+      push(candidate, h(), next, true);
     } else if (candidate == t && t != kUnreached) {
       // `next` lies in a later bucket, so it is not settled yet: the order-free tie rules.
       if (kMulti && owner < label[next]) {
@@ -358,7 +397,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       t = s.cost;
       if (kMulti) label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
-      push(s.cost, s.cell, true);
+      push(s.cost, kGoal ? heuristic(s.cell % width, s.cell / width) : 0, s.cell, true);
     } else if (kMulti && s.cost == t && s.position < label[s.cell]) {
       label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
@@ -366,29 +405,35 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   };
 
   size_t next_start = 0;
-  uint32_t bucket = starts_.front().cost / kStraightStep;
+  uint32_t bucket = kGoal ? (starts_.front().cost + heuristic(starts_.front().cell % width, starts_.front().cell / width)) /
+                                kGoalBucket
+                          : starts_.front().cost / kStraightStep;
   bool stop = false, bounded = false;
   while (true) {
     while (next_start < starts_.size() &&
-           starts_[next_start].cost / kStraightStep <= bucket + kFeedAhead)
+           (kGoal || starts_[next_start].cost / kStraightStep <= bucket + kFeedAhead))
       feed(starts_[next_start++]);
     if (pending == 0) {
       if (next_start == starts_.size()) break;
       bucket = starts_[next_start].cost / kStraightStep;  // an empty ring jumps ahead
       continue;
     }
-    if (static_cast<uint64_t>(bucket) * kStraightStep > max_cost) {
-      bounded = true;
-      break;
+    if (!kGoal) {  // bounds on the cost (towards a goal the buckets hold cost + heuristic)
+      if (static_cast<uint64_t>(bucket) * kStraightStep > max_cost) {
+        bounded = true;
+        break;
+      }
+      if (next_bound_ < bounds_.size()) {
+        passBounds(static_cast<uint64_t>(bucket) * kStraightStep);
+        if (settle_remaining_ == 0) break;
+      }
+      if (stop_before && stop_before(static_cast<uint64_t>(bucket) * kStraightStep)) break;
     }
-    if (next_bound_ < bounds_.size()) {
-      passBounds(static_cast<uint64_t>(bucket) * kStraightStep);
-      if (settle_remaining_ == 0) break;
-    }
-    if (stop_before && stop_before(static_cast<uint64_t>(bucket) * kStraightStep)) break;
-    const size_t slot = bucket & kRingMask;
+    const size_t slot = bucket & kMask;
     const size_t count = ring_size[slot];
-    if (order != nullptr && count > 1) sortBucket(bucket * kStraightStep, ring[slot].data(), count);
+    if constexpr (!kGoal) {
+      if (order != nullptr && count > 1) sortBucket(bucket * kStraightStep, ring[slot].data(), count);
+    }
     // Relaxations from this bucket land in later ones, so its count does not change meanwhile
     // (uncounted writes may still land here and even grow the vector: index it afresh).
     for (size_t i = 0; i < count; ++i) {
@@ -412,7 +457,9 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
         bounded = true;
         continue;
       }
-      if (order != nullptr) order->push_back(c);
+      if constexpr (!kGoal) {
+        if (order != nullptr) order->push_back(c);
+      }
       if (settled_ != nullptr) {
         // A wave that settles a good part of the grid is cheaper to reset in one pass.
         if (settled_->size() < settled_cap_) {
@@ -429,6 +476,11 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       }
       const uint32_t here = e.cost;
       const int32_t owner = kMulti ? label[c] : 0;
+      // Towards a goal: the cell's coordinates, for the heuristic at its neighbours.
+      if (kGoal) {
+        cy = static_cast<int>(static_cast<uint32_t>(c) / static_cast<uint32_t>(width));
+        cx = c - cy * width;
+      }
       uint16_t pe, pw, pn, ps;
       if (!(graph[c] & kBorderFlag)) {
         pe = graph[c + 1];
@@ -443,18 +495,18 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
         ps = y > 0 ? graph[c - width] : kBlocked;
         if (pe == kBlocked && pw == kBlocked && pn == kBlocked && ps == kBlocked) continue;
         // Outside the grid there is no cell to relax: only passable axis neighbours are inside.
-        if (pe != kBlocked) relax(c + 1, here + straight[pe & kPenaltyMask], c, owner);
-        if (pw != kBlocked) relax(c - 1, here + straight[pw & kPenaltyMask], c, owner);
-        if (pn != kBlocked) relax(c + width, here + straight[pn & kPenaltyMask], c, owner);
-        if (ps != kBlocked) relax(c - width, here + straight[ps & kPenaltyMask], c, owner);
-        const auto diagonal_step = [&](int next) {
+        if (pe != kBlocked) relax(c + 1, here + straight[pe & kPenaltyMask], c, owner, 1, 0);
+        if (pw != kBlocked) relax(c - 1, here + straight[pw & kPenaltyMask], c, owner, -1, 0);
+        if (pn != kBlocked) relax(c + width, here + straight[pn & kPenaltyMask], c, owner, 0, 1);
+        if (ps != kBlocked) relax(c - width, here + straight[ps & kPenaltyMask], c, owner, 0, -1);
+        const auto diagonal_step = [&](int next, int dx, int dy) {
           const uint16_t p = graph[next];
-          if (p != kBlocked) relax(next, here + diagonal[p & kPenaltyMask], c, owner);
+          if (p != kBlocked) relax(next, here + diagonal[p & kPenaltyMask], c, owner, dx, dy);
         };
-        if (pe != kBlocked && pn != kBlocked) diagonal_step(c + width + 1);
-        if (pe != kBlocked && ps != kBlocked) diagonal_step(c - width + 1);
-        if (pw != kBlocked && pn != kBlocked) diagonal_step(c + width - 1);
-        if (pw != kBlocked && ps != kBlocked) diagonal_step(c - width - 1);
+        if (pe != kBlocked && pn != kBlocked) diagonal_step(c + width + 1, 1, 1);
+        if (pe != kBlocked && ps != kBlocked) diagonal_step(c - width + 1, 1, -1);
+        if (pw != kBlocked && pn != kBlocked) diagonal_step(c + width - 1, -1, 1);
+        if (pw != kBlocked && ps != kBlocked) diagonal_step(c - width - 1, -1, -1);
         continue;
       }
       // Interior: no branch on blockedness. A step into a blocked cell, or a diagonal past a
@@ -462,14 +514,14 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       const uint32_t be = Unless(pe), bw = Unless(pw), bn = Unless(pn), bs = Unless(ps);
       const uint16_t pne = graph[c + width + 1], pse = graph[c - width + 1];
       const uint16_t pnw = graph[c + width - 1], psw = graph[c - width - 1];
-      relax(c + 1, (here + straight[pe & kPenaltyMask]) | be, c, owner);
-      relax(c - 1, (here + straight[pw & kPenaltyMask]) | bw, c, owner);
-      relax(c + width, (here + straight[pn & kPenaltyMask]) | bn, c, owner);
-      relax(c - width, (here + straight[ps & kPenaltyMask]) | bs, c, owner);
-      relax(c + width + 1, (here + diagonal[pne & kPenaltyMask]) | be | bn | Unless(pne), c, owner);
-      relax(c - width + 1, (here + diagonal[pse & kPenaltyMask]) | be | bs | Unless(pse), c, owner);
-      relax(c + width - 1, (here + diagonal[pnw & kPenaltyMask]) | bw | bn | Unless(pnw), c, owner);
-      relax(c - width - 1, (here + diagonal[psw & kPenaltyMask]) | bw | bs | Unless(psw), c, owner);
+      relax(c + 1, (here + straight[pe & kPenaltyMask]) | be, c, owner, 1, 0);
+      relax(c - 1, (here + straight[pw & kPenaltyMask]) | bw, c, owner, -1, 0);
+      relax(c + width, (here + straight[pn & kPenaltyMask]) | bn, c, owner, 0, 1);
+      relax(c - width, (here + straight[ps & kPenaltyMask]) | bs, c, owner, 0, -1);
+      relax(c + width + 1, (here + diagonal[pne & kPenaltyMask]) | be | bn | Unless(pne), c, owner, 1, 1);
+      relax(c - width + 1, (here + diagonal[pse & kPenaltyMask]) | be | bs | Unless(pse), c, owner, 1, -1);
+      relax(c + width - 1, (here + diagonal[pnw & kPenaltyMask]) | bw | bn | Unless(pnw), c, owner, -1, 1);
+      relax(c - width - 1, (here + diagonal[psw & kPenaltyMask]) | bw | bs | Unless(psw), c, owner, -1, -1);
     }
     pending -= count;
     ring_size[slot] = 0;
@@ -478,7 +530,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   }
   if (pending > 0 || bounded) {
     // Stopped early: the cells still queued hold tentative values; only settled cells count.
-    for (size_t b = 0; b < kRingSize; ++b) {
+    for (size_t b = 0; b <= kMask; ++b) {
       for (size_t i = 0; i < ring_size[b]; ++i) {
         const Entry& e = ring[b][i];
         if (cost[e.cell] == e.cost) {
@@ -500,6 +552,40 @@ WavefrontResult ComputeWavefront(const GridGeometry& geometry, const std::vector
   WavefrontResult result;
   wavefront.compute(sources, options, &result);
   return result;
+}
+
+std::vector<int> Wavefront::pathTo(const WavefrontResult& result, int goal) const {
+  std::vector<int> path;
+  const int width = geometry_.width, height = geometry_.height;
+  if (goal < 0 || static_cast<size_t>(goal) >= graph_.size() || result.cost.size() != graph_.size() ||
+      !result.reached(goal))
+    return path;
+  const uint32_t* const cost = result.cost.data();
+  const auto passable = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < width && y < height && graph_[static_cast<size_t>(y) * width + x] != kBlocked;
+  };
+  for (int cell = goal;;) {
+    path.push_back(cell);
+    const int x = cell % width, y = cell / width;
+    const uint16_t p = graph_[static_cast<size_t>(cell)] & kPenaltyMask;
+    int best = -1;
+    // By increasing index: rows from below, columns from the left.
+    for (int dy = -1; dy <= 1 && best < 0; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || !passable(x + dx, y + dy)) continue;
+        if (dx != 0 && dy != 0 && (!passable(x + dx, y) || !passable(x, y + dy))) continue;
+        const int from = cell + dy * width + dx;
+        const uint32_t step = (dx != 0 && dy != 0 ? diagonal_cost_ : straight_cost_)[p];
+        if (cost[from] != kUnreached && cost[from] + step == cost[cell]) {
+          best = from;
+          break;
+        }
+      }
+    if (best < 0) break;  // a source (no cheaper neighbour leads here)
+    cell = best;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
 }
 
 std::vector<int> ExtractPath(const WavefrontResult& result, int goal) {

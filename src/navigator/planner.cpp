@@ -5,7 +5,6 @@
 #include <limits>
 #include <sstream>
 
-#include "coop_explore/common/bucket_queue.h"
 #include "coop_explore/common/wavefront.h"
 
 namespace coop_explore {
@@ -30,14 +29,6 @@ void CarveDisk(const GridGeometry& g, const Eigen::Vector2d& centre, double radi
   });
 }
 
-
-// Octile distance in wavefront cost units: a lower bound of every path's cost (penalties >= 0).
-inline uint32_t Octile(int dx, int dy) {
-  dx = std::abs(dx);
-  dy = std::abs(dy);
-  const int lo = std::min(dx, dy), hi = std::max(dx, dy);
-  return static_cast<uint32_t>(lo) * kDiagonalStep + static_cast<uint32_t>(hi - lo) * kStraightStep;
-}
 
 }  // namespace
 
@@ -71,12 +62,7 @@ const char* ToString(PlanStatus status) {
   return "unknown";
 }
 
-Planner::Planner(const PlannerOptions& options) : options_(options) {
-  for (uint16_t p = 0; p <= kMaxPenalty; ++p) {
-    straight_cost_[p] = WavefrontStepCost(kStraightStep, p);
-    diagonal_cost_[p] = WavefrontStepCost(kDiagonalStep, p);
-  }
-}
+Planner::Planner(const PlannerOptions& options) : options_(options) {}
 
 std::vector<uint16_t> Planner::carvedPenalty(const Costmap& costmap, const Eigen::Vector2d& start,
                                              const std::vector<Eigen::Vector2d>& other_robots,
@@ -101,83 +87,6 @@ std::vector<uint16_t> Planner::carvedPenalty(const Costmap& costmap, const Eigen
     }
   }
   return penalty;
-}
-
-bool Planner::searchAStar(const GridGeometry& g, const std::vector<uint16_t>& penalty, int start,
-                          int goal, std::vector<int>* cells, uint32_t* cost) {
-  const size_t n = static_cast<size_t>(g.size());
-  if (nodes_.size() != n || generation_ >= (std::numeric_limits<uint32_t>::max() >> 3) - 2) {
-    nodes_.assign(n, Node{0, 0});
-    generation_ = 0;
-  }
-  generation_ += 2;
-  const uint32_t open = generation_, closed = generation_ + 1;
-  const int gx = g.cellX(goal), gy = g.cellY(goal), width = g.width;
-  // f = g + octile never decreases along the search and grows by at most one step cost plus
-  // one diagonal per expansion: Dial's buckets hold it exactly.
-  const uint32_t max_step = WavefrontStepCost(kDiagonalStep, kMaxPenalty);
-  if (!queue_ || queue_max_increment_ != max_step + kDiagonalStep) {
-    queue_max_increment_ = max_step + kDiagonalStep;
-    queue_ = std::make_unique<BucketQueue>(queue_max_increment_);
-  }
-  BucketQueue& queue = *queue_;
-  queue.clear();
-  const uint32_t start_f = Octile(g.cellX(start) - gx, g.cellY(start) - gy);
-  queue.startAt(start_f);
-  nodes_[static_cast<size_t>(start)] = Node{0, open << 3};
-  queue.push(start_f, start);
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  const int height = g.height;
-  const int offsets[8] = {1, -1, width, -width, width + 1, -width + 1, width - 1, -width - 1};
-  const uint16_t* const pen = penalty.data();
-  Node* const nodes = nodes_.data();
-  const double inverse_width = 1.0 / width;
-  // Expansion order, tie-breaking (LIFO per key) and neighbour order are those of the plain
-  // formulation; only bounds checks (interior cells need none) and step costs (tables) are cheaper.
-  while (!queue.empty()) {
-    uint32_t f = 0;
-    const int cell = queue.pop(&f);
-    const size_t c = static_cast<size_t>(cell);
-    Node& here = nodes[c];
-    if ((here.tag >> 3) == closed) continue;  // stale entry
-    // cell / width without an integer division (exact after the correction).
-    int cy = static_cast<int>(static_cast<double>(cell) * inverse_width);
-    if (cy * width > cell) --cy;
-    if ((cy + 1) * width <= cell) ++cy;
-    const int cx = cell - cy * width;
-    const uint32_t g_here = here.g;
-    if (g_here + Octile(cx - gx, cy - gy) != f) continue;  // stale entry (cost improved since)
-    here.tag = (closed << 3) | (here.tag & 7);
-    if (cell == goal) {
-      *cost = g_here;
-      cells->clear();
-      for (int k = goal;; k -= offsets[nodes[static_cast<size_t>(k)].tag & 7]) {
-        cells->push_back(k);
-        if (k == start) break;
-      }
-      std::reverse(cells->begin(), cells->end());
-      return true;
-    }
-    const bool interior = cx > 0 && cy > 0 && cx < width - 1 && cy < height - 1;
-    for (int k = 0; k < 8; ++k) {
-      if (!interior && !g.contains(cx + kDx[k], cy + kDy[k])) continue;
-      const int next = cell + offsets[k];
-      const uint16_t p = pen[next];
-      Node& there = nodes[next];
-      const uint32_t there_stamp = there.tag >> 3;
-      if (there_stamp == closed || p == kBlocked) continue;
-      if (k >= 4 && (pen[cell + kDx[k]] == kBlocked || pen[cell + kDy[k] * width] == kBlocked))
-        continue;  // no corner cutting, as the wavefront
-      const uint32_t candidate =
-          g_here + (k < 4 ? straight_cost_ : diagonal_cost_)[std::min<uint16_t>(p, kMaxPenalty)];
-      if (there_stamp != open || candidate < there.g) {
-        there = Node{candidate, (open << 3) | static_cast<uint32_t>(k)};
-        queue.push(candidate + Octile(cx + kDx[k] - gx, cy + kDy[k] - gy), next);
-      }
-    }
-  }
-  return false;
 }
 
 Plan Planner::plan(const Costmap& costmap, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
@@ -208,17 +117,19 @@ Plan Planner::plan(const Costmap& costmap, const Eigen::Vector2d& start, const E
     plan.status = PlanStatus::kOk;
     return plan;
   };
-  std::vector<int> cells;
-  uint32_t cost = 0;
-  if (goal_passable && searchAStar(g, penalty, start_cell, goal_cell, &cells, &cost))
-    return finish(cells, cost);
-
-  // Blocked or not reached: every reachable cell, to move the goal to the nearest of them.
+  // A* towards a passable goal; where it is blocked, or not reached, the wave has settled every
+  // reachable cell, to move the goal to the nearest of them.
   WavefrontOptions wave_options;
   wave_options.record_order = false;
+  wave_options.record_labels = false;
+  wave_options.record_parents = false;  // one path, found by the costs (Wavefront::pathTo)
+  wave_options.goal_cell = goal_passable ? goal_cell : -1;
   wavefront_.setGrid(g, penalty);
-  wavefront_.compute({{start_cell, 0, 0}}, wave_options, &wave_);
+  wavefront_.recompute({{start_cell, 0, 0}}, wave_options, &wave_);
   const WavefrontResult& wave = wave_;
+  if (goal_passable && wave.reached(goal_cell))
+    return finish(wavefront_.pathTo(wave, goal_cell), wave.cost[static_cast<size_t>(goal_cell)]);
+
   int target = goal_cell;
   {
     // Nearest reached cell to the goal within the search radius (ties: the cheaper to reach).
@@ -254,7 +165,7 @@ Plan Planner::plan(const Costmap& costmap, const Eigen::Vector2d& start, const E
     plan.goal_moved = true;
     plan.goal = g.indexToWorld(target);
   }
-  return finish(ExtractPath(wave, target), wave.cost[static_cast<size_t>(target)]);
+  return finish(wavefront_.pathTo(wave, target), wave.cost[static_cast<size_t>(target)]);
 }
 
 double PathLength(const std::vector<Eigen::Vector2d>& points) {

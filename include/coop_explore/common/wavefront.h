@@ -56,6 +56,14 @@ struct WavefrontOptions {
   uint32_t max_cost = kUnreached - 1;
   // Stop once this cell is settled (-1: settle everything reachable).
   int stop_cell = -1;
+  // A* towards this cell (-1: none; one source only, else ignored): the wave settles cells in
+  // the order of cost + 0.457 times the Manhattan distance to it (a consistent heuristic, so every settled
+  // cell has its exact cost and parent, as above) and stops once it is settled; the cells it
+  // settles are those of cost + heuristic below the goal's (rounded up to kStraightStep / 2), a
+  // small part of the grid where the way to the goal is direct. Where the goal is not reached it
+  // settles every reachable cell, as without it. With it, stop_cell and record_order are
+  // ignored and settle_bounds and stop_before never consulted (their bounds are on the cost).
+  int goal_cell = -1;
   // Stop once every one of these cells is settled (cells outside the grid or never reached do not
   // hold the wave up: it then ends as without them). Empty: no such stop.
   std::vector<int> settle_cells;
@@ -145,6 +153,13 @@ class Wavefront {
   // are touched only to mark them, far cheaper than the wave itself.
   int markReachable(int cell, std::vector<uint8_t>* reachable);
 
+  // The cells from a source to `goal` (both included) along least costs, for a result of a wave
+  // on this grid, with or without parents: from the goal, each step back goes to the neighbour of
+  // smallest index whose cost plus the step is the cell's (the parent rule above, among the
+  // settled cells). Empty if `goal` was not reached. For waves that skip recording parents (the
+  // planner: parents cost a third of its wave) and need one path.
+  std::vector<int> pathTo(const WavefrontResult& result, int goal) const;
+
  private:
   struct Entry {
     uint32_t cost;
@@ -154,7 +169,7 @@ class Wavefront {
   void sortBucket(uint32_t base, Entry* begin, size_t count);
   void run(const std::vector<WavefrontSource>& sources, const WavefrontOptions& options,
            WavefrontResult* result, bool incremental);
-  template <bool kMulti, bool kParents>
+  template <bool kMulti, bool kParents, bool kGoal = false>
   void run(const WavefrontOptions& options, WavefrontResult* result);
 
   GridGeometry geometry_;
@@ -197,6 +212,8 @@ class Wavefront {
     int32_t label;
   };
   std::vector<Start> starts_;
+  // Towards a goal: the heuristic's term per column and per row.
+  std::vector<uint32_t> heuristic_x_, heuristic_y_;
 };
 
 // Runs the wave once (a temporary Wavefront). `penalty` has one entry per cell of `geometry`

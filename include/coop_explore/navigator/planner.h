@@ -8,7 +8,6 @@
 
 #include <Eigen/Core>
 
-#include "coop_explore/common/bucket_queue.h"
 #include "coop_explore/common/costmap.h"
 
 namespace coop_explore {
@@ -61,13 +60,13 @@ struct Plan {
   bool ok() const { return status == PlanStatus::kOk; }
 };
 
-// Plans optimal paths on a Costmap, on the graph and integer cost model of the common wavefront
-// (8-connected, Euclidean steps weighted by the penalty, no corner cutting): A* with the octile
-// distance (a consistent heuristic on that graph) finds a path of exactly the cost the wavefront
-// would give, settling far fewer cells (its tie-breaking among equal-cost paths is last-in
-// first-out per key, so a plan is a function of its inputs). When the goal is blocked or not
-// reached, one wave from the start (on a reused Wavefront) gives every reachable cell, and the goal
-// moves to the nearest of them within goal_search_radius_m (or is refused).
+// Plans optimal paths on a Costmap with the common wavefront (8-connected, Euclidean steps
+// weighted by the penalty, no corner cutting): one wave from the start towards the goal
+// (WavefrontOptions::goal_cell, A* on the wave's buckets) gives a path of exactly the cost the
+// full wave would give, settling fewer cells where the way is direct; the path follows the costs
+// back (Wavefront::pathTo: the smallest-index rule, so a plan is a function of its inputs). When
+// the goal is blocked or not reached, the same wave has settled every reachable cell, and the
+// goal moves to the nearest of them within goal_search_radius_m (or is refused).
 // Keeps scratch buffers between calls (no other state): not thread-safe.
 class Planner {
  public:
@@ -88,25 +87,9 @@ class Planner {
   const PlannerOptions& options() const { return options_; }
 
  private:
-  // A* from start to goal cell on `penalty`; false if the goal is not reachable.
-  bool searchAStar(const GridGeometry& g, const std::vector<uint16_t>& penalty, int start, int goal,
-                   std::vector<int>* cells, uint32_t* cost);
-
   const PlannerOptions options_;
-  // A* scratch per cell, 8 bytes so that a visit touches little memory: g, and a tag holding the
-  // stamp (<< 3; == generation_: open, generation_ + 1: closed, else not visited in this search)
-  // and the direction index (0..7, low 3 bits) of the step from the parent.
-  struct Node {
-    uint32_t g;
-    uint32_t tag;
-  };
-  std::vector<Node> nodes_;
-  uint32_t generation_ = 0;
-  std::unique_ptr<BucketQueue> queue_;
-  uint32_t queue_max_increment_ = 0;
-  std::array<uint32_t, kMaxPenalty + 1> straight_cost_{};  // WavefrontStepCost by penalty
-  std::array<uint32_t, kMaxPenalty + 1> diagonal_cost_{};
-  // The fallback wave (goal blocked or not reached).
+  // The search: the wave towards the goal (A*), which where the goal is blocked or not reached
+  // leaves every reachable cell's cost, for the nearest one to the goal.
   Wavefront wavefront_;
   WavefrontResult wave_;
 };

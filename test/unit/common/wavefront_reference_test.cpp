@@ -189,6 +189,79 @@ TEST(WavefrontReference, FullWaveMatchesTheReferenceExactly) {
   }
 }
 
+// Towards a goal (A*): the goal's cost is the reference's, every cell settled has its exact
+// cost and a parent on a least-cost path from a settled cell, the path to the goal is a least-cost
+// path, and the path by the costs alone (pathTo) is the path by the parents; a goal it cannot
+// reach leaves the full wave; on open ground it settles a small part.
+TEST(WavefrontReference, TowardsAGoalTheGoalsCostAndEverySettledCellAreExact) {
+  std::mt19937 rng(23);
+  Wavefront reused;
+  int reached_goals = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const GridGeometry g = RandomGeometry(rng);
+    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
+    std::uniform_int_distribution<int> cell(0, g.size() - 1);
+    const std::vector<WavefrontSource> sources = {{cell(rng), 7, 0}};
+    const Reference ref = Dijkstra(g, penalty, sources);
+    const int goal = cell(rng);
+    const std::string what = "trial " + std::to_string(trial);
+    reused.setGrid(g, penalty);
+    WavefrontOptions options;
+    options.goal_cell = goal;
+    options.record_order = false;
+    WavefrontResult r;
+    (trial % 2 ? reused.compute(sources, options, &r) : reused.recompute(sources, options, &r));
+    ASSERT_EQ(r.cost[goal], ref.cost[goal]) << what;
+    if (ref.cost[goal] == kUnreached) {  // every reachable cell, as the full wave
+      ASSERT_EQ(r.cost, ref.cost) << what;
+      ASSERT_EQ(r.parent, ref.parent) << what;
+      ASSERT_TRUE(reused.pathTo(r, goal).empty()) << what;
+      // The path by the costs to any cell is the one by the parents.
+      const int other = cell(rng);
+      ASSERT_EQ(reused.pathTo(r, other), ExtractPath(r, other)) << what;
+      continue;
+    }
+    ++reached_goals;
+    for (int i = 0; i < g.size(); ++i) {
+      if (r.cost[i] == kUnreached) continue;
+      ASSERT_EQ(r.cost[i], ref.cost[i]) << what << " cell " << i;
+      ASSERT_EQ(r.label[i], 7) << what;
+      if (i == sources.front().cell) continue;
+      const int p = r.parent[i];
+      ASSERT_GE(p, 0) << what;
+      ASSERT_NE(r.cost[p], kUnreached) << what;
+      ASSERT_EQ(r.cost[p] + Step(g, penalty, p, i), r.cost[i]) << what;
+    }
+    const std::vector<int> path = ExtractPath(r, goal);
+    ASSERT_FALSE(path.empty()) << what;
+    // Without parents, the path by the costs is the same.
+    WavefrontOptions lean = options;
+    lean.record_parents = false;
+    WavefrontResult no_parents;
+    reused.compute(sources, lean, &no_parents);
+    ASSERT_EQ(no_parents.cost, r.cost) << what;
+    ASSERT_EQ(reused.pathTo(no_parents, goal), path) << what;
+    ASSERT_EQ(path.front(), sources.front().cell) << what;
+    uint32_t cost = 0;
+    for (size_t k = 1; k < path.size(); ++k) cost += Step(g, penalty, path[k - 1], path[k]);
+    ASSERT_EQ(cost, ref.cost[goal]) << what;
+  }
+  EXPECT_GT(reached_goals, 200);
+  // Open ground: a goal 40 cells away settles a narrow band, not the 200 x 200 grid.
+  GridGeometry g;
+  g.width = g.height = 200;
+  g.resolution_m = 0.05;
+  const std::vector<uint16_t> open(static_cast<size_t>(g.size()), 0);
+  reused.setGrid(g, open);
+  WavefrontOptions options;
+  options.goal_cell = g.index(140, 100);
+  WavefrontResult r;
+  reused.compute({{g.index(100, 100), 0, 0}}, options, &r);
+  ASSERT_EQ(r.cost[g.index(140, 100)], 40 * kStraightStep);
+  const int settled = static_cast<int>(std::count_if(r.cost.begin(), r.cost.end(), [](uint32_t c) { return c != kUnreached; }));
+  EXPECT_LT(settled, g.size() / 8) << settled;
+}
+
 TEST(WavefrontReference, TiesGoToTheSourceListedFirst) {
   GridGeometry g;
   g.width = 9;

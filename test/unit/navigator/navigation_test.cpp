@@ -283,7 +283,9 @@ TEST_F(NavigationTest, RecoveryDoesNotBackIntoATeammateBehind) {
 // out of the door would block it again.
 TEST_F(NavigationTest, TheRefugeKeepsOffTheWayOfTheTeammateWithRightOfWay) {
   const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
-  const Eigen::Vector2d teammate(4.3, 1.5), its_target(8.0, 4.5);
+  // The teammate goes on east past the robot's place: the nearest refuge off the robot's own way
+  // (east of it) is on the teammate's.
+  const Eigen::Vector2d teammate(4.3, 1.5), its_target(8.5, 1.5);
   const std::vector<Eigen::Vector2d> its_way =
       Planner(options_.planner).plan(costmap, teammate, its_target).points;
   const auto refuge_distance_to_its_way = [&](bool share_target) {
