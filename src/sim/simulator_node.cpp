@@ -78,7 +78,9 @@ struct NodeOptions {
   int lockstep_participants = 0;
   double lockstep_join_timeout_s = 120.0;
   // /clock is published every this much sim time (whole steps), and whenever the loop waits.
-  double clock_period_s = 0.01;
+  // 0.05: the fastest timers of the nodes run at 20 Hz; at 0.01 the team used 14 % more CPU
+  // per sim second (the evaluator, in Python, 25 % more), for nothing.
+  double clock_period_s = 0.05;
   SimulatorOptions sim;
 
   std::vector<std::string> Validate() const {
