@@ -78,8 +78,8 @@ struct NodeOptions {
   int lockstep_participants = 0;
   double lockstep_join_timeout_s = 120.0;
   // /clock is published every this much sim time (whole steps), and whenever the loop waits.
-  // 0.05: the fastest timers of the nodes run at 20 Hz; at 0.01 the team used 14 % more CPU
-  // per sim second (the evaluator, in Python, 25 % more), for nothing.
+  // 0.05: the fastest timers of the nodes run at 20 Hz; 0.01 woke every node five times as
+  // often for nothing (demo runs: about 7 % more CPU per sim second, within their spread).
   double clock_period_s = 0.05;
   SimulatorOptions sim;
 
