@@ -3,6 +3,8 @@
 // which owns the ROS side: topics, tf, services and the paced step loop.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -386,7 +388,23 @@ class SimulatorNode {
       std_msgs::Bool msg;
       msg.data = true;
       publishers_[static_cast<size_t>(i)].collision.publish(msg);
-      ROS_INFO("simulator: robot_%d collided (%u so far)", i, sim_->status(i).collisions);
+      // Where, how and how near a teammate: the run records keep only counts.
+      const RobotStatus& robot = sim_->status(i);
+      double nearest_m = std::numeric_limits<double>::infinity();
+      int nearest = -1;
+      for (int j = 0; j < sim_->robotCount(); ++j) {
+        const double d = (sim_->status(j).true_pose.translation() - robot.true_pose.translation()).norm();
+        if (j != i && d < nearest_m) {
+          nearest_m = d;
+          nearest = j;
+        }
+      }
+      // (Its velocity is not logged: the contact has stopped it.)
+      char teammate[64] = "";
+      if (nearest >= 0)
+        std::snprintf(teammate, sizeof(teammate), "; nearest teammate robot_%d %.2f m away", nearest, nearest_m);
+      ROS_INFO("simulator: robot_%d collided (%u so far) at (%.2f, %.2f) heading %.2f rad%s", i, robot.collisions,
+               robot.true_pose.x, robot.true_pose.y, robot.true_pose.theta, teammate);
     }
     if (sim_->OdomDue()) PublishOdometry(now);
     for (const int i : sim_->ScansDue()) {
