@@ -22,20 +22,24 @@ constexpr size_t kRingSize = 32;
 constexpr size_t kRingMask = kRingSize - 1;
 constexpr uint32_t kFeedAhead = 16;
 // Towards a goal (WavefrontOptions::goal_cell) the buckets hold cost + heuristic, the heuristic
-// being kGoalAxisWeight times the Manhattan distance to the goal in cells: an axis step changes
-// it by 457 (of 1000), a diagonal by at most 914 (of 1414), so cost + heuristic grows by at
-// least 500 per step (consistent, and below the octile distance: admissible), and buckets 500
-// wide cannot improve each other either. Not the full octile distance: a step straight towards
-// the goal would add nothing, and only one-key buckets (a heap's order) would be exact. It is a
-// sum of a column's and a row's term: two table lookups per neighbour.
-constexpr uint32_t kGoalBucket = 500;
-constexpr uint32_t kGoalAxisWeight = 457;
-static_assert(kStraightStep - kGoalAxisWeight >= kGoalBucket && kDiagonalStep - 2 * kGoalAxisWeight >= kGoalBucket,
-              "every step must add a bucket's width to cost + heuristic");
-constexpr size_t kGoalRingSize = 64;
+// at a cell dx, dy cells from the goal being kGoalMajorWeight * max(dx, dy) + kGoalMinorWeight *
+// min(dx, dy): the octile distance (1000 * max + 414 * min) less kGoalBucket per cell of the
+// larger offset. An axis step changes it by at most kGoalMajorWeight, a diagonal by at most
+// kGoalMajorWeight + kGoalMinorWeight, each a step's length less kGoalBucket, so cost +
+// heuristic grows by at least kGoalBucket per step (consistent, hence exact, and admissible):
+// buckets kGoalBucket wide cannot improve each other. The narrower the buckets, the nearer the
+// octile distance and the fewer cells settled (100: 93 % of it on a diagonal, 90 % along an
+// axis); the full octile distance would need one-key buckets (a heap's order), as a step
+// straight towards the goal would add nothing.
+constexpr uint32_t kGoalBucket = 100;
+constexpr uint32_t kGoalMajorWeight = kStraightStep - kGoalBucket;
+constexpr uint32_t kGoalMinorWeight = kDiagonalStep - kStraightStep;
+static_assert(kGoalMinorWeight <= kGoalMajorWeight, "the heuristic's bound per step assumes this");
+// The ring must span the dearest step plus the heuristic's change over it, in buckets.
+constexpr size_t kGoalRingSize = 256;
 constexpr size_t kGoalRingMask = kGoalRingSize - 1;
-static_assert((kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2) / kPenaltyScale / kGoalBucket +
-                      2 < kGoalRingSize,
+static_assert(((kDiagonalStep * (kPenaltyScale + kMaxPenalty) + kPenaltyScale / 2) / kPenaltyScale +
+               kGoalMajorWeight + kGoalMinorWeight) / kGoalBucket + 2 < kGoalRingSize,
               "the goal ring must span the dearest step plus the heuristic's change");
 // On grids larger than the caches the wave prefetches the rows of the entry this many places ahead
 // in the bucket (2, 4 and 8 tried: 4 is 4-19 % faster than none, 8 no faster; on a grid that
@@ -323,17 +327,11 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   const int width = geometry_.width;
   constexpr uint32_t kBucketWidth = kGoal ? kGoalBucket : kStraightStep;
   constexpr size_t kMask = kGoal ? kGoalRingMask : kRingMask;
-  if (kGoal) {  // the heuristic's column and row terms (kGoalBucket)
-    const int goal_x = options.goal_cell % width, goal_y = options.goal_cell / width;
-    heuristic_x_.resize(static_cast<size_t>(width));
-    heuristic_y_.resize(static_cast<size_t>(geometry_.height));
-    for (int x = 0; x < width; ++x) heuristic_x_[static_cast<size_t>(x)] = kGoalAxisWeight * static_cast<uint32_t>(std::abs(x - goal_x));
-    for (int y = 0; y < geometry_.height; ++y)
-      heuristic_y_[static_cast<size_t>(y)] = kGoalAxisWeight * static_cast<uint32_t>(std::abs(y - goal_y));
-  }
-  const uint32_t* const heuristic_x = heuristic_x_.data();
-  const uint32_t* const heuristic_y = heuristic_y_.data();
-  const auto heuristic = [heuristic_x, heuristic_y](int x, int y) -> uint32_t { return heuristic_x[x] + heuristic_y[y]; };
+  const int goal_x = kGoal ? options.goal_cell % width : 0, goal_y = kGoal ? options.goal_cell / width : 0;
+  const auto heuristic = [goal_x, goal_y](int x, int y) -> uint32_t {
+    const uint32_t dx = static_cast<uint32_t>(std::abs(x - goal_x)), dy = static_cast<uint32_t>(std::abs(y - goal_y));
+    return dx > dy ? kGoalMajorWeight * dx + kGoalMinorWeight * dy : kGoalMajorWeight * dy + kGoalMinorWeight * dx;
+  };
   uint32_t* const cost = result->cost.data();
   // Multi-source: the source's position in the list while running (it decides ties). One
   // source: not written here (compute() fills it).

@@ -57,9 +57,9 @@ struct WavefrontOptions {
   // Stop once this cell is settled (-1: settle everything reachable).
   int stop_cell = -1;
   // A* towards this cell (-1: none; one source only, else ignored): the wave settles cells in
-  // the order of cost + 0.457 times the Manhattan distance to it (a consistent heuristic, so every settled
-  // cell has its exact cost and parent, as above) and stops once it is settled; the cells it
-  // settles are those of cost + heuristic below the goal's (rounded up to kStraightStep / 2), a
+  // the order of cost + 90-93 % of the octile distance to it (a consistent heuristic, so
+  // every settled cell has its exact cost and parent, as above) and stops once it is settled; the
+  // cells it settles are those of cost + heuristic below the goal's (to a tenth of a cell), a
   // small part of the grid where the way to the goal is direct. Where the goal is not reached it
   // settles every reachable cell, as without it. With it, stop_cell and record_order are
   // ignored and settle_bounds and stop_before never consulted (their bounds are on the cost).
@@ -212,8 +212,6 @@ class Wavefront {
     int32_t label;
   };
   std::vector<Start> starts_;
-  // Towards a goal: the heuristic's term per column and per row.
-  std::vector<uint32_t> heuristic_x_, heuristic_y_;
 };
 
 // Runs the wave once (a temporary Wavefront). `penalty` has one entry per cell of `geometry`

@@ -247,19 +247,23 @@ TEST(WavefrontReference, TowardsAGoalTheGoalsCostAndEverySettledCellAreExact) {
     ASSERT_EQ(cost, ref.cost[goal]) << what;
   }
   EXPECT_GT(reached_goals, 200);
-  // Open ground: a goal 40 cells away settles a narrow band, not the 200 x 200 grid.
+  // Open ground: a goal 40 cells away, along an axis or a diagonal, settles a narrow band of
+  // under 10 cells per cell of the path (0.457 times the Manhattan distance, the heuristic
+  // before, settled about 30 along the axis and 60 along the diagonal), not the 200 x 200 grid.
   GridGeometry g;
   g.width = g.height = 200;
   g.resolution_m = 0.05;
   const std::vector<uint16_t> open(static_cast<size_t>(g.size()), 0);
   reused.setGrid(g, open);
-  WavefrontOptions options;
-  options.goal_cell = g.index(140, 100);
-  WavefrontResult r;
-  reused.compute({{g.index(100, 100), 0, 0}}, options, &r);
-  ASSERT_EQ(r.cost[g.index(140, 100)], 40 * kStraightStep);
-  const int settled = static_cast<int>(std::count_if(r.cost.begin(), r.cost.end(), [](uint32_t c) { return c != kUnreached; }));
-  EXPECT_LT(settled, g.size() / 8) << settled;
+  for (const int goal : {g.index(140, 100), g.index(140, 140)}) {
+    WavefrontOptions options;
+    options.goal_cell = goal;
+    WavefrontResult r;
+    reused.compute({{g.index(100, 100), 0, 0}}, options, &r);
+    ASSERT_EQ(r.cost[goal], goal == g.index(140, 100) ? 40 * kStraightStep : 40 * kDiagonalStep);
+    const int settled = static_cast<int>(std::count_if(r.cost.begin(), r.cost.end(), [](uint32_t c) { return c != kUnreached; }));
+    EXPECT_LT(settled, 400) << settled;
+  }
 }
 
 TEST(WavefrontReference, TiesGoToTheSourceListedFirst) {
