@@ -158,6 +158,15 @@ double BackOffM(const NavigationOptions& o) {
   return o.recovery_backoff_fraction * o.follower.max_linear_velocity_mps * 0.5 * o.recovery_duration_s;
 }
 
+// Straight back at the recovery speed (the caller checks canBackOff).
+MotionCommand BackingOff(const NavigationOptions& o) {
+  MotionCommand command;
+  command.velocity = -o.recovery_backoff_fraction;
+  return command;
+}
+
+constexpr const char* kYieldBackOffReason = "yielding to a teammate: backing off (the refuge is out of reach)";
+
 double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < line.size(); ++i) {
@@ -337,8 +346,8 @@ bool Navigation::yieldStep(double now_s, const Pose2D& pose, const Costmap& cost
   step->reason = "yielding to a teammate";
   if (yield_backoff_until_s_) {
     if (now_s < *yield_backoff_until_s_ && canBackOff(costmap, pose, other_robots)) {
-      step->command.velocity = -options_.recovery_backoff_fraction;
-      step->reason = "yielding to a teammate: backing off (the refuge is out of reach)";
+      step->command = BackingOff(options_);
+      step->reason = kYieldBackOffReason;
       return true;
     }
     findRefuge(now_s, pose, costmap, other_robots);
@@ -366,9 +375,8 @@ bool Navigation::yieldStep(double now_s, const Pose2D& pose, const Costmap& cost
   }
   yield_backoff_until_s_ = now_s + 0.5 * options_.recovery_duration_s;
   follower_.clear();  // out of reach from here: looked for again after the back-off
-  step->command = MotionCommand();
-  step->command.velocity = -options_.recovery_backoff_fraction;
-  step->reason = "yielding to a teammate: backing off (the refuge is out of reach)";
+  step->command = BackingOff(options_);
+  step->reason = kYieldBackOffReason;
   return true;
 }
 
@@ -502,7 +510,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     // of the narrow part, for its whole length if need be, and turns only where there is room.
     const bool straight = elapsed < 0.5 * options_.recovery_duration_s || narrowAt(costmap, pose.translation());
     if (straight && canBackOff(costmap, pose, other_robots)) {
-      step.command.velocity = -options_.recovery_backoff_fraction;
+      step.command = BackingOff(options_);
       step.reason = "recovery: backing off";
     } else if (straight && KnownFreeAlong(costmap, pose, 1.0, BackOffM(options_), options_.planner.robot_clearance_radius_m,
                                           options_.recovery_half_width_m)) {

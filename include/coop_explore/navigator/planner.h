@@ -1,14 +1,13 @@
 #ifndef COOP_EXPLORE_NAVIGATOR_PLANNER_H_
 #define COOP_EXPLORE_NAVIGATOR_PLANNER_H_
 
-#include <array>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "coop_explore/common/costmap.h"
+#include "coop_explore/common/wavefront.h"
 
 namespace coop_explore {
 
