@@ -231,14 +231,23 @@ class OperatorNode {
 
   void Publish(const OperatorDecision& decision, const ros::Time& now) {
     cmd_vel_pub_.publish(ToTwist(decision.command));
+    LogEscapes(decision);
     PublishStuck(decision.stuck);
     if (params_.node.publish_markers && marker_pub_.getNumSubscribers() > 0)
       marker_pub_.publish(ToMarkers(decision, *core_, frames_.base, now));
   }
 
+  // Every escape, not only the first of a stuck spell (one follows another while the robot
+  // makes no progress): a run's log then shows how long a robot struggled where.
+  void LogEscapes(const OperatorDecision& decision) {
+    if (!decision.stuck) escapes_in_spell_ = 0;
+    if (decision.escaping && !escaping_)
+      ROS_WARN("operator %d: stuck, escaping (escape %d since the last progress)", robot_id_, ++escapes_in_spell_);
+    escaping_ = decision.escaping;
+  }
+
   void PublishStuck(bool stuck) {
     if (stuck_published_ && stuck == stuck_) return;
-    if (stuck) ROS_WARN("operator %d: stuck, escaping", robot_id_);
     std_msgs::Bool msg;
     msg.data = stuck;
     stuck_pub_.publish(msg);
@@ -265,6 +274,8 @@ class OperatorNode {
   bool have_command_ = false;
   ros::Time last_command_time_, last_scan_time_, last_step_time_, started_;
   bool stuck_ = false, stuck_published_ = false;
+  bool escaping_ = false;     // the last decision's
+  int escapes_in_spell_ = 0;  // escapes since the last progress
 };
 
 // Reads every private parameter into `params`; returns the problems (unknown names included).
