@@ -28,6 +28,26 @@ def stats(values):
     return {"n": len(v), "mean": mean, "std": std, "min": min(v), "max": max(v)}
 
 
+# A robot stalled in a run if it drove less than this fraction of the team's median distance
+# while not waiting for most of the run (a MultiWave+Wait robot that waits is not stalled):
+# hospital runs had robots wedged in a door from 40 s to the end, 2.5-9.8 m driven against a
+# median of about 100 m, while the run still finished on the others' coverage.
+STALL_DISTANCE_FRACTION = 0.2
+
+
+def stalled_robots(result):
+    """Indices of the robots that stalled in a run (STALL_DISTANCE_FRACTION); [] without data."""
+    distances = (result or {}).get("distance_m") or []
+    waiting = (result or {}).get("waiting_time_s") or []
+    duration = (result or {}).get("exploration_time_s") or (result or {}).get("duration_s")
+    if len(distances) < 2 or not duration:
+        return []
+    median = sorted(distances)[len(distances) // 2]
+    return [i for i, d in enumerate(distances)
+            if d < STALL_DISTANCE_FRACTION * median and
+            (waiting[i] if i < len(waiting) else 0.0) < 0.5 * duration]
+
+
 def group_key(record):
     s = record["spec"]
     return (s["strategy"], int(s["robots"]), batch.world_label(s["world"]))
@@ -73,6 +93,7 @@ def group_stats(records):
         "collisions_total": stats(res(r, "collisions_total") for r in fin),
         "waiting_total_s": stats(sum(res(r, "waiting_time_s") or []) for r in fin),
         "real_time_factor": stats(res(r, "real_time_factor") for r in records if r.get("result")),
+        "stalled_robots": sum(len(stalled_robots(r.get("result"))) for r in records),
     }
 
 
@@ -100,9 +121,11 @@ def table_md(records):
                 cells.append(fmt(s["mean"]) if s else "")
         out.write("| " + " | ".join(cells) + " |\n")
     out.write("\nMean ± std [min, max] over the finished runs; finished / all runs "
-              "(timeouts, crashes).\n\n")
+              "(timeouts, crashes). Stalled robots: over all runs, the robots that drove under "
+              "%d %% of their team's median distance without waiting for most of the run (a "
+              "run's figures then come from a smaller team).\n\n" % round(100 * STALL_DISTANCE_FRACTION))
     head = ["Strategy", "World", "Runs", "Exploration time (s)", "Size of pose graph",
-            "Coverage at end", "t 90% (s)", "t 99% (s)"]
+            "Coverage at end", "t 90% (s)", "t 99% (s)", "Stalled robots"]
     out.write("| " + " | ".join(head) + " |\n")
     out.write("|" + "---|" * len(head) + "\n")
     for strategy, n in rows:
@@ -126,6 +149,7 @@ def table_md(records):
                 display_name_row(strategy, n), c, counts, spread(t), spread(p),
                 fmt(None if cov["mean"] is None else 100 * cov["mean"], 1) + " %",
                 fmt((tt.get("0.90") or {}).get("mean")), fmt((tt.get("0.99") or {}).get("mean")),
+                str(st["stalled_robots"]),
             ]) + " |\n")
     return out.getvalue()
 
@@ -143,7 +167,8 @@ def spread(s):
     return "%s ± %s [%s, %s]" % (fmt(s["mean"]), fmt(s["std"]), fmt(s["min"]), fmt(s["max"]))
 
 
-CSV_COLUMNS = ["strategy", "robots", "world", "runs", "finished", "failed", "timeout", "crashed"]
+CSV_COLUMNS = ["strategy", "robots", "world", "runs", "finished", "failed", "timeout", "crashed",
+               "stalled_robots"]
 CSV_METRICS = ["exploration_time_s", "pose_graph_size", "coverage_at_end", "distance_total_m",
                "collisions_total", "waiting_total_s", "real_time_factor"]
 
@@ -165,7 +190,7 @@ def table_csv(records):
                 continue
             st = group_stats(g)
             row = [strategy, n, c, st["runs"], st["finished"], st["failed"], st["timeout"],
-                   st["crashed"]]
+                   st["crashed"], st["stalled_robots"]]
             metrics = [st[m] for m in CSV_METRICS] + \
                 [st["time_to_coverage_s"].get(th, stats([])) for th in thresholds]
             for s in metrics:

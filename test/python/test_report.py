@@ -72,6 +72,26 @@ class ReportTest(unittest.TestCase):
         cmp = summary.paper_comparison_md(recs)
         self.assertIn("| Nearest Frontier | hospital | 120 | 1086 | 0.11 |", cmp)
 
+    def test_stalled_robots_are_those_that_barely_drove_without_waiting(self):
+        # Distances and waiting times of hospital runs: two robots wedged in doors (3.5 and
+        # 2.5 m of 660 s), and a MultiWave+Wait team whose waiting robots are not stalled.
+        wedged = {"distance_m": [3.5, 133.9, 123.5, 2.5, 131.9], "exploration_time_s": 659.6,
+                  "waiting_time_s": [15.7, 15.3, 15.3, 30.3, 15.4]}
+        waiting = {"distance_m": [5.0, 10.3, 11.4, 104.2, 187.4], "exploration_time_s": 893.2,
+                   "waiting_time_s": [804.0, 803.0, 777.0, 20.0, 10.0]}
+        self.assertEqual(summary.stalled_robots(wedged), [0, 3])
+        self.assertEqual(summary.stalled_robots(waiting), [])
+        self.assertEqual(summary.stalled_robots({"distance_m": [50.0, 60.0, 70.0],
+                                                 "exploration_time_s": 100.0}), [])
+        self.assertEqual(summary.stalled_robots({}), [])
+        recs = list(batch.read_records(os.path.join(self.out, "runs.jsonl"))[0].values())
+        recs[0]["result"].update(wedged)
+        md = summary.table_md(recs)
+        row = [l for l in md.split("\n\n")[2].splitlines() if l.startswith("| Nearest Frontier")][0]
+        self.assertEqual(row.rstrip(" |").split("|")[-1].strip(), "2")
+        table = list(csv.DictReader(io.StringIO(summary.table_csv(recs))))
+        self.assertEqual([r["stalled_robots"] for r in table], ["2", "0"])
+
     def test_every_output_file(self):
         written = report.write_all(self.out)
         for rel in ("table.md", "table.csv", "report.md", "figures/hospital.png",
