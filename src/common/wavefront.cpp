@@ -350,15 +350,14 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   std::vector<Entry>* const ring = ring_.data();
   uint32_t* const ring_size = ring_size_.data();
 
-  // Appends (c, cell) to the bucket of c + h (h: the heuristic at `cell` towards a goal, else 0);
-  // counted only if `keep` (branch-free for the plain wave).
-  const auto push = [&](uint32_t c, uint32_t h, int cell, bool keep) {
+  // Appends (c, cell) to the bucket of c + h (h: the heuristic at `cell` towards a goal, else 0).
+  const auto push = [&](uint32_t c, uint32_t h, int cell) {
     const size_t b = ((c + h) / kBucketWidth) & kMask;
     std::vector<Entry>& bucket = ring[b];
     if (ring_size[b] == bucket.size()) bucket.resize(2 * bucket.size() + 64);
     bucket[ring_size[b]] = {c, cell};
-    ring_size[b] += keep;
-    pending += keep;
+    ++ring_size[b];
+    ++pending;
   };
   // The settled cell's coordinates, towards a goal.
   int cx = 0, cy = 0;
@@ -370,7 +369,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
     if (!kMulti && !kParents) {
       if (candidate < t) {
         t = candidate;
-        push(candidate, h(), next, true);
+        push(candidate, h(), next);
       }
       return;
     }
@@ -378,7 +377,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       t = candidate;
       if (kMulti) label[next] = owner;
       if (kParents) parent[next] = cell;
-      push(candidate, h(), next, true);
+      push(candidate, h(), next);
     } else if (candidate == t && t != kUnreached) {
       // `next` lies in a later bucket, so it is not settled yet: the order-free tie rules.
       if (kMulti && owner < label[next]) {
@@ -395,7 +394,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
       t = s.cost;
       if (kMulti) label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
-      push(s.cost, kGoal ? heuristic(s.cell % width, s.cell / width) : 0, s.cell, true);
+      push(s.cost, kGoal ? heuristic(s.cell % width, s.cell / width) : 0, s.cell);
     } else if (kMulti && s.cost == t && s.position < label[s.cell]) {
       label[s.cell] = s.position;
       if (kParents) parent[s.cell] = -1;
@@ -403,9 +402,8 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   };
 
   size_t next_start = 0;
-  uint32_t bucket = kGoal ? (starts_.front().cost + heuristic(starts_.front().cell % width, starts_.front().cell / width)) /
-                                kGoalBucket
-                          : starts_.front().cost / kStraightStep;
+  const Start& first = starts_.front();
+  uint32_t bucket = (first.cost + (kGoal ? heuristic(first.cell % width, first.cell / width) : 0)) / kBucketWidth;
   bool stop = false, bounded = false;
   while (true) {
     while (next_start < starts_.size() &&
@@ -432,8 +430,7 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
     if constexpr (!kGoal) {
       if (order != nullptr && count > 1) sortBucket(bucket * kStraightStep, ring[slot].data(), count);
     }
-    // Relaxations from this bucket land in later ones, so its count does not change meanwhile
-    // (uncounted writes may still land here and even grow the vector: index it afresh).
+    // Relaxations from this bucket land in later ones, so its count does not change meanwhile.
     for (size_t i = 0; i < count; ++i) {
       if (i + kPrefetchAhead < count) {
         const int ahead = ring[slot][i + kPrefetchAhead].cell;
