@@ -121,6 +121,8 @@ namespace {
 // A teammate behind the robot closer than this (centre to centre: two robot lengths) stops the
 // recovery's back-off and the operator's escape (stop mode).
 constexpr double kBackOffClearanceM = 1.3;
+// Positions of one teammate from two lists (its state's pose in both) are this close.
+constexpr double kSameRobotM = 0.05;
 
 bool AnyWithin(const std::vector<Eigen::Vector2d>& robots, const Eigen::Vector2d& position, double radius) {
   for (const Eigen::Vector2d& robot : robots)
@@ -166,6 +168,9 @@ MotionCommand BackingOff(const NavigationOptions& o) {
 }
 
 constexpr const char* kYieldBackOffReason = "yielding to a teammate: backing off (the refuge is out of reach)";
+constexpr const char* kYieldStraightOutReason =
+    "yielding to a teammate: straight out of the narrow passage before turning";
+constexpr const char* kYieldHoldReason = "yielding to a teammate: holding (it is in front, within yield_clearance_m)";
 
 double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
@@ -233,15 +238,28 @@ std::vector<Eigen::Vector2d> Navigation::wayAhead(const Pose2D& pose, double len
 
 bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhead(pose, right_of_way_); }
 
+bool Navigation::rightOfWayInFront(const Pose2D& pose, double radius) const {
+  const Eigen::Vector2d heading(std::cos(pose.theta), std::sin(pose.theta));
+  for (const Eigen::Vector2d& robot : right_of_way_) {
+    const Eigen::Vector2d to = robot - pose.translation();
+    if (to.squaredNorm() <= radius * radius && to.dot(heading) > 0.0) return true;
+  }
+  return false;
+}
+
 bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) const {
-  // The way ahead, yield_radius_m of it (the heading where there is no path). A teammate counts
+  return teammateAhead(pose, robots, options_.yield_radius_m);
+}
+
+bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots,
+                               double radius) const {
+  // The way ahead, `radius` of it (the heading where there is no path). A teammate counts
   // where its body is on that way (within team_clearance_radius_m, the reach of another robot's
   // footprint): teammates behind follow the same way, and one beside the way (at a door the
   // robot is about to take, a teammate waiting next to it) is not in its way.
-  std::vector<Eigen::Vector2d> ahead = wayAhead(pose, options_.yield_radius_m);
+  std::vector<Eigen::Vector2d> ahead = wayAhead(pose, radius);
   if (PathLength(ahead) < 1e-6)
-    ahead.push_back(pose.translation() +
-                    options_.yield_radius_m * Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta)));
+    ahead.push_back(pose.translation() + radius * Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta)));
   Eigen::Vector2d direction = ahead.back() - pose.translation();
   for (const Eigen::Vector2d& p : ahead)
     if ((p - pose.translation()).norm() >= 0.5) {
@@ -249,7 +267,7 @@ bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vect
       break;
     }
   if (direction.norm() < 1e-6) direction = Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta));
-  const double r2 = options_.yield_radius_m * options_.yield_radius_m;
+  const double r2 = radius * radius;
   for (const Eigen::Vector2d& robot : robots) {
     const Eigen::Vector2d to = robot - pose.translation();
     if (to.squaredNorm() <= r2 && to.dot(direction) > 0.0 &&
@@ -360,6 +378,31 @@ bool Navigation::yieldStep(double now_s, const Pose2D& pose, const Costmap& cost
     step->carrot = out.carrot;
     at_refuge = out.reached;
     if (!out.reached) step->command = out.command;
+    // Between the jambs of a door a rectangular body cannot turn on the spot (as for the
+    // recovery below): it drives straight out first, away from the teammates it gives way to,
+    // and turns towards the refuge where there is room (navigator_door: a yielding robot askew in
+    // the door turned on the spot towards its refuge, wedged, and held the door for 90 s).
+    if (!out.reached && step->command.velocity == 0.0 && step->command.turn != 0.0 &&
+        narrowAt(costmap, pose.translation())) {
+      const bool back = rightOfWayInFront(pose, options_.yield_radius_m);
+      if (back ? canBackOff(costmap, pose, other_robots)
+               : KnownFreeAlong(costmap, pose, 1.0, BackOffM(options_), options_.planner.robot_clearance_radius_m,
+                                options_.recovery_half_width_m)) {
+        step->command = MotionCommand();
+        step->command.velocity = (back ? -1.0 : 1.0) * options_.recovery_backoff_fraction;
+        step->reason = kYieldStraightOutReason;
+        yield_progress_s_ = now_s;  // getting out of the door is progress: no stall back-off into it
+      }
+    }
+    // A robot that gives way never drives at a teammate it gives way to: the way to its refuge
+    // may cross that one's way, and two robots that each dodge the other with 0.3 m/s^2 of
+    // braking touch (navigator_door: a yielding robot drove nose first into the side of the
+    // one coming out of the door, 0.75 m apart). It turns on the spot instead, and if that gets
+    // it no closer to the refuge, the stall below backs it off.
+    if (step->command.velocity > 0.0 && rightOfWayInFront(pose, options_.yield_clearance_m)) {
+      step->command.velocity = 0.0;
+      step->reason = kYieldHoldReason;
+    }
     if (out.remaining_m < yield_best_remaining_m_ - options_.min_progress_m) {
       yield_best_remaining_m_ = out.remaining_m;
       yield_progress_s_ = now_s;
@@ -564,6 +607,22 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   }
   step.status = NavigationStatus::kActive;
   step.command = out.command;
+  // A teammate that gives way to this robot needs room to turn out of its way: this robot does not
+  // drive closer than two robot lengths to it along its way (navigator_door: the robot with right
+  // of way drove up to 0.7 m of the one yielding in the door, which then could neither turn nor
+  // leave, and both stood until their goals aborted). Not to those that will not move for it
+  // (plan_around_: right of way, still at the start, stationary): holding would wait for
+  // nothing. Holding is no progress: the queue's wait, then the recovery (which backs off),
+  // follow as before.
+  if (step.command.velocity > 0.0) {
+    std::vector<Eigen::Vector2d> giving_way;
+    for (const Eigen::Vector2d& robot : other_robots)
+      if (!AnyWithin(plan_around_, robot, kSameRobotM)) giving_way.push_back(robot);
+    if (teammateAhead(pose, giving_way, kBackOffClearanceM)) {
+      step.command.velocity = 0.0;
+      step.reason = "holding: a teammate that gives way to this robot is ahead, within two robot lengths";
+    }
+  }
   // With a teammate right behind, the operator must not run its escape manoeuvre (it backs off
   // blind): stop mode has none.
   if (TeammateBehind(pose, other_robots)) step.command.stop_at_obstacles = true;

@@ -9,6 +9,7 @@ import actionlib
 import cv2
 import numpy as np
 import rospy
+from actionlib.action_client import CommState
 from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry
@@ -137,8 +138,17 @@ class RobotWatch:
         self.client.send_goal(goal)
 
     def wait(self, timeout_s):
-        """(state, text) of the goal after at most timeout_s of sim time."""
-        finished = self.client.wait_for_result(rospy.Duration(timeout_s))
-        if not finished:
-            return GoalStatus.ACTIVE, "timeout"
-        return self.client.get_state(), self.client.get_goal_status_text()
+        """(state, text) of the goal after at most timeout_s of sim time. Read from the goal
+        handle, not from SimpleActionClient's state: for a goal the server ends at once, the
+        transition can arrive before send_goal has stored the handle, and SimpleActionClient then
+        drops it ("Got a transition callback on a goal handle that we're not tracking",
+        ros/actionlib#206) and its wait_for_result never returns (a refused goal timed out so)."""
+        end = rospy.get_time() + timeout_s
+        while not rospy.is_shutdown():
+            handle = self.client.gh
+            if handle is not None and handle.get_comm_state() == CommState.DONE:
+                return handle.get_goal_status(), handle.get_goal_status_text()
+            if rospy.get_time() >= end:
+                break
+            rospy.sleep(0.05)
+        return GoalStatus.ACTIVE, "timeout"

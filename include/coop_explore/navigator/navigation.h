@@ -47,12 +47,16 @@ struct NavigationOptions {
   // progress for progress_timeout_s with any teammate on its way ahead within yield_radius_m is queued, not
   // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin; not
   // for one with right of way (after max_yields, it is waiting for this robot to clear the way).
+  // A robot does not drive closer than two robot lengths (1.3 m) along its way to a teammate
+  // that gives way to it (one not in setPlanAround's list): that one needs room to turn.
   double yield_after_s = 3.0;
   double yield_radius_m = 2.0;
   double yield_clearance_m = 1.5;
   double yield_search_m = 4.0;
   double yield_max_s = 30.0;
   int max_yields = 3;
+  // On the way to its refuge it does not drive forward while one of those teammates is in front
+  // of it within yield_clearance_m (it turns on the spot only): its way may cross theirs.
   // A yielding robot that gets no min_progress_m closer to its refuge for yield_stall_s (a
   // teammate beside it blocks the turn, or there is no refuge) is standing in the way: it backs
   // straight off (as a recovery does, over ground known free with no teammate behind) for half
@@ -194,9 +198,14 @@ class Navigation {
   std::vector<Eigen::Vector2d> wayAhead(const Pose2D& pose, double length_m) const;
   // Whether a teammate with right of way is within yield_radius_m and on the way ahead.
   bool rightOfWayAhead(const Pose2D& pose) const;
+  // Whether a teammate with right of way is within `radius` and in front of the robot (on the
+  // side its heading points to), wherever its way goes.
+  bool rightOfWayInFront(const Pose2D& pose, double radius) const;
   // Whether one of `robots` is within yield_radius_m, in front, and within
   // team_clearance_radius_m of the way ahead (the next yield_radius_m of the path).
   bool teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots) const;
+  // The same within `radius` (of distance and of the way ahead).
+  bool teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots, double radius) const;
   // Whether a teammate with right of way is still within yield_radius_m of the way ahead.
   bool rightOfWayOnTheWay() const;
   // Starts yielding: the path to the refuge (empty: wait where the robot is).

@@ -51,6 +51,18 @@ class NavigationTest : public ::testing::Test {
     return seen;
   }
 
+  // Starts `nav` towards (2.0, 1.5) from `pose` with `teammate` (going to `its_target`) of right
+  // of way, the robot held at `pose` until it yields.
+  void StartYielding(Navigation* nav, const Costmap& costmap, const Pose2D& pose,
+                     const Eigen::Vector2d& teammate, const Eigen::Vector2d& its_target) {
+    NavigationGoal goal;
+    goal.position = {2.0, 1.5};
+    ASSERT_TRUE(nav->start(goal, costmap, pose, {}, now_).ok());
+    nav->setRightOfWay({teammate}, {its_target});
+    for (; now_ < options_.yield_after_s + 0.5; now_ += kDt) nav->update(now_, pose, costmap, false, {teammate});
+    ASSERT_TRUE(nav->yielding());
+  }
+
   OccupancyGrid grid_ = TwoRooms(0.05, 1.0, 1.5);
   NavigationOptions options_;
   double now_ = 0.0;
@@ -557,6 +569,95 @@ TEST_F(NavigationTest, AStalledYieldBacksOffAndLooksAgain) {
   EXPECT_LT(backoff_s, 0.0);
   EXPECT_GE(refuges, 2);  // looked again from where it stands
   EXPECT_GT(end_s, options_.yield_max_s);
+}
+
+// The way to the refuge may cross the way of the teammate it gives way to: the yielding robot
+// does not drive forward while that teammate is in front of it within yield_clearance_m (it turns
+// on the spot first), and still gets to a refuge off the teammate's way (navigator_door: a
+// yielding robot drove nose first into the side of the one coming out of the door).
+TEST_F(NavigationTest, AYieldingRobotDoesNotDriveAtTheTeammateItGivesWayTo) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  const Eigen::Vector2d teammate(5.6, 1.5), its_target(9.0, 1.5);  // just out of the door, going east
+  Navigation nav(options_);
+  Unicycle robot;
+  robot.pose = {6.6, 2.0, M_PI};
+  ASSERT_NO_FATAL_FAILURE(StartYielding(&nav, costmap, robot.pose, teammate, its_target));
+  int at_it = 0, held = 0;
+  for (const double end = now_ + 20.0; now_ < end; now_ += kDt) {
+    const NavigationStep step = nav.update(now_, robot.pose, costmap, false, {teammate});
+    const Eigen::Vector2d to = teammate - robot.pose.translation();
+    const bool in_front = to.norm() <= options_.yield_clearance_m &&
+                          to.dot(Eigen::Vector2d(std::cos(robot.pose.theta), std::sin(robot.pose.theta))) > 0.0;
+    at_it += in_front && step.command.velocity > 0.0;
+    held += step.reason.find("holding") != std::string::npos;
+    robot.step(step.command, kDt);
+  }
+  EXPECT_EQ(at_it, 0);
+  EXPECT_GT(held, 0);  // the scenario needs the rule
+  EXPECT_TRUE(nav.yielding());
+  EXPECT_GE((robot.pose.translation() - teammate).norm(), options_.yield_clearance_m - 0.3);
+}
+
+// A yielding robot askew in a door does not turn on the spot towards its refuge (the jambs
+// stop a rectangular body): it drives straight out of the narrow part, away from the teammate
+// it gives way to, and turns where there is room (navigator_door: one wedged so for 90 s).
+TEST_F(NavigationTest, AYieldingRobotInADoorDrivesStraightOutBeforeItTurns) {
+  const Costmap costmap = BuildCostmap(TwoRooms(0.05, 1.4, 1.5), CostmapOptions{});
+  const auto narrow = [&](const Eigen::Vector2d& p) {
+    const int cell = costmap.geometry.worldToIndex(p);
+    return cell >= 0 && costmap.penalty[static_cast<size_t>(cell)] >= options_.narrow_penalty;
+  };
+  const Eigen::Vector2d teammate(3.9, 1.2), its_target(8.5, 1.5);  // west of the door, coming east
+  Navigation nav(options_);
+  Unicycle robot;
+  robot.pose = {4.93, 1.77, -0.34};  // in the door (x 4.95-5.05, y 0.8-2.2), near its upper jamb
+  ASSERT_TRUE(narrow(robot.pose.translation()));
+  ASSERT_NO_FATAL_FAILURE(StartYielding(&nav, costmap, robot.pose, teammate, its_target));
+  int turns_in_the_door = 0, straight_out = 0;
+  for (const double end = now_ + 20.0; now_ < end; now_ += kDt) {
+    const NavigationStep step = nav.update(now_, robot.pose, costmap, false, {teammate});
+    turns_in_the_door += narrow(robot.pose.translation()) && step.command.velocity == 0.0 && step.command.turn != 0.0;
+    straight_out += step.reason.find("straight out") != std::string::npos;
+    robot.step(step.command, kDt);
+  }
+  EXPECT_EQ(turns_in_the_door, 0);
+  EXPECT_GT(straight_out, 0);
+  EXPECT_TRUE(nav.yielding());
+  EXPECT_GE((robot.pose.translation() - teammate).norm(), options_.yield_clearance_m - 0.3);
+  EXPECT_FALSE(narrow(robot.pose.translation()));
+}
+
+// A teammate that gives way to this robot, ahead on its way, gets room to turn out of it: the
+// robot holds two robot lengths (1.3 m) off (navigator_door: driven up to 0.7 m of a robot
+// yielding in the door, it left it no room to turn). Not for one it plans around (right of way,
+// at its start, standing still): that one will not move for it.
+TEST_F(NavigationTest, HoldsOffATeammateThatGivesWayOnItsWayAhead) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  const Eigen::Vector2d teammate(5.0, 1.5);  // in the door
+  const auto closest = [&](bool plan_around, int* held) {
+    Navigation nav(options_);
+    Unicycle robot;
+    robot.pose = {2.5, 1.5, 0.0};
+    NavigationGoal goal;
+    goal.position = {8.0, 1.5};
+    double now = 0.0;
+    EXPECT_TRUE(nav.start(goal, costmap, robot.pose, {}, now).ok());
+    if (plan_around) nav.setPlanAround({teammate});
+    double nearest = 1e9;
+    *held = 0;
+    for (; now < 10.0; now += kDt) {
+      const NavigationStep step = nav.update(now, robot.pose, costmap, false, {teammate});
+      *held += step.reason.find("holding") != std::string::npos;
+      robot.step(step.command, kDt);
+      nearest = std::min(nearest, (robot.pose.translation() - teammate).norm());
+    }
+    return nearest;
+  };
+  int held = 0;
+  EXPECT_GE(closest(false, &held), 1.25);
+  EXPECT_GT(held, 0);
+  EXPECT_LT(closest(true, &held), 1.0);  // a teammate that will not move: the robot goes on
+  EXPECT_EQ(held, 0);
 }
 
 // max_yields bounds the yields that did not work (the teammate never cleared the way), not the
