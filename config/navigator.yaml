@@ -41,6 +41,7 @@ yield_search_m: 4.0            # ... within this distance; wait there until they
 yield_max_s: 30.0              # ... at most this long, then replan to the goal
 max_yields: 3                  # yields per goal at most that the teammates did not clear the way (one that worked does not count)
 yield_stall_s: 5.0             # a yielding robot no closer to its refuge for this long (a teammate beside blocks its turn, or no refuge) backs straight off and looks again (where it cannot back off: looks again from where it is)
+give_way_hold_s: 10.0          # holding off a teammate (the one with right of way: 1.3 m off one that gives way to it, ahead on its way; a yielding robot: no forward drive at the one it yields to) lasts at most this long per encounter
 departure_clearance_m: 1.5     # robots packed together leave in turn, the least crowded start first: the first goal waits while a teammate that leaves before it is this close ...
 departure_max_wait_s: 30.0     # ... at most this long (0 m: off)
 narrow_penalty: 220            # narrow passage: a path cell within narrow_lookahead_m (or the robot's cell) has this penalty ...

@@ -32,6 +32,7 @@ std::vector<std::string> NavigationOptions::Validate() const {
   if (!(yield_max_s >= 0.0)) p.push_back("yield_max_s must be >= 0");
   if (max_yields < 0) p.push_back("max_yields must be >= 0");
   if (!(yield_stall_s > 0.0)) p.push_back("yield_stall_s must be > 0");
+  if (!(give_way_hold_s >= 0.0)) p.push_back("give_way_hold_s must be >= 0");
   if (!(departure_clearance_m >= 0.0)) p.push_back("departure_clearance_m must be >= 0");
   if (!(departure_max_wait_s >= 0.0)) p.push_back("departure_max_wait_s must be >= 0");
   for (const std::string& s : planner.Validate()) p.push_back("planner: " + s);
@@ -114,6 +115,7 @@ void Navigation::cancel() {
   follower_.clear();
   recovery_start_s_.reset();
   yield_start_s_.reset();
+  hold_since_s_.reset();
 }
 
 namespace {
@@ -238,6 +240,15 @@ std::vector<Eigen::Vector2d> Navigation::wayAhead(const Pose2D& pose, double len
 
 bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhead(pose, right_of_way_); }
 
+bool Navigation::holdWithin(bool wanted, double now_s) {
+  if (!wanted) {
+    hold_since_s_.reset();
+    return false;
+  }
+  if (!hold_since_s_) hold_since_s_ = now_s;
+  return now_s - *hold_since_s_ < options_.give_way_hold_s;
+}
+
 bool Navigation::rightOfWayInFront(const Pose2D& pose, double radius) const {
   const Eigen::Vector2d heading(std::cos(pose.theta), std::sin(pose.theta));
   for (const Eigen::Vector2d& robot : right_of_way_) {
@@ -286,6 +297,7 @@ bool Navigation::rightOfWayOnTheWay() const {
 void Navigation::startYield(double now_s, const Pose2D& pose, const Costmap& costmap,
                             const std::vector<Eigen::Vector2d>& other_robots) {
   yield_start_s_ = now_s;
+  hold_since_s_.reset();
   // The way ahead: where the teammates with right of way come from, and what they must clear.
   yield_ahead_ = wayAhead(pose, options_.yield_search_m);
   findRefuge(now_s, pose, costmap, other_robots);
@@ -399,7 +411,7 @@ bool Navigation::yieldStep(double now_s, const Pose2D& pose, const Costmap& cost
     // braking touch (navigator_door: a yielding robot drove nose first into the side of the
     // one coming out of the door, 0.75 m apart). It turns on the spot instead, and if that gets
     // it no closer to the refuge, the stall below backs it off.
-    if (step->command.velocity > 0.0 && rightOfWayInFront(pose, options_.yield_clearance_m)) {
+    if (holdWithin(step->command.velocity > 0.0 && rightOfWayInFront(pose, options_.yield_clearance_m), now_s)) {
       step->command.velocity = 0.0;
       step->reason = kYieldHoldReason;
     }
@@ -504,6 +516,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     step = NavigationStep();
     yield_start_s_.reset();
     yield_backoff_until_s_.reset();
+    hold_since_s_.reset();
     follower_.clear();
     last_plan_s_ = -std::numeric_limits<double>::infinity();
     last_progress_s_ = now_s;
@@ -614,14 +627,13 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   // (plan_around_: right of way, still at the start, stationary): holding would wait for
   // nothing. Holding is no progress: the queue's wait, then the recovery (which backs off),
   // follow as before.
-  if (step.command.velocity > 0.0) {
-    std::vector<Eigen::Vector2d> giving_way;
+  std::vector<Eigen::Vector2d> giving_way;
+  if (step.command.velocity > 0.0)
     for (const Eigen::Vector2d& robot : other_robots)
       if (!AnyWithin(plan_around_, robot, kSameRobotM)) giving_way.push_back(robot);
-    if (teammateAhead(pose, giving_way, kBackOffClearanceM)) {
-      step.command.velocity = 0.0;
-      step.reason = "holding: a teammate that gives way to this robot is ahead, within two robot lengths";
-    }
+  if (holdWithin(!giving_way.empty() && teammateAhead(pose, giving_way, kBackOffClearanceM), now_s)) {
+    step.command.velocity = 0.0;
+    step.reason = "holding: a teammate that gives way to this robot is ahead, within two robot lengths";
   }
   // With a teammate right behind, the operator must not run its escape manoeuvre (it backs off
   // blind): stop mode has none.

@@ -48,7 +48,11 @@ struct NavigationOptions {
   // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin; not
   // for one with right of way (after max_yields, it is waiting for this robot to clear the way).
   // A robot does not drive closer than two robot lengths (1.3 m) along its way to a teammate
-  // that gives way to it (one not in setPlanAround's list): that one needs room to turn.
+  // that gives way to it (one not in setPlanAround's list): that one needs room to turn. Both
+  // holds last at most give_way_hold_s per encounter (until the teammate is out of the way):
+  // where the two can pass side by side (a corridor), a hold that lasts blocks the passing, and
+  // robots packed at the start held each other for 400-700 s.
+  double give_way_hold_s = 10.0;
   double yield_after_s = 3.0;
   double yield_radius_m = 2.0;
   double yield_clearance_m = 1.5;
@@ -56,7 +60,8 @@ struct NavigationOptions {
   double yield_max_s = 30.0;
   int max_yields = 3;
   // On the way to its refuge it does not drive forward while one of those teammates is in front
-  // of it within yield_clearance_m (it turns on the spot only): its way may cross theirs.
+  // of it within yield_clearance_m (it turns on the spot only): its way may cross theirs. At most
+  // give_way_hold_s per encounter (see below).
   // A yielding robot that gets no min_progress_m closer to its refuge for yield_stall_s (a
   // teammate beside it blocks the turn, or there is no refuge) is standing in the way: it backs
   // straight off (as a recovery does, over ground known free with no teammate behind) for half
@@ -242,6 +247,9 @@ class Navigation {
   double yield_best_remaining_m_ = 0.0;       // the least distance left to the refuge so far
   double yield_progress_s_ = 0.0;             // when the robot last got closer to the refuge
   std::optional<double> yield_backoff_until_s_;  // a stalled yield backs off until then
+  std::optional<double> hold_since_s_;           // holding off a teammate (give_way_hold_s) since
+  // Whether a hold (wanted now) still holds: it starts the clock, which runs until it is not wanted.
+  bool holdWithin(bool wanted, double now_s);
   int yields_ = 0;
   int waits_ = 0;  // progress timeouts excused by a teammate ahead
   std::vector<Eigen::Vector2d> depart_first_;

@@ -83,6 +83,7 @@ void VisitParameters(NavigatorOptions& o, Visitor&& visit) {
   visit("yield_max_s", n.yield_max_s);
   visit("max_yields", n.max_yields);
   visit("yield_stall_s", n.yield_stall_s);
+  visit("give_way_hold_s", n.give_way_hold_s);
   visit("departure_clearance_m", n.departure_clearance_m);
   visit("departure_max_wait_s", n.departure_max_wait_s);
   visit("narrow_penalty", n.narrow_penalty);

@@ -629,12 +629,13 @@ TEST_F(NavigationTest, AYieldingRobotInADoorDrivesStraightOutBeforeItTurns) {
 
 // A teammate that gives way to this robot, ahead on its way, gets room to turn out of it: the
 // robot holds two robot lengths (1.3 m) off (navigator_door: driven up to 0.7 m of a robot
-// yielding in the door, it left it no room to turn). Not for one it plans around (right of way,
-// at its start, standing still): that one will not move for it.
+// yielding in the door, it left it no room to turn), for give_way_hold_s. Not for one it plans
+// around (right of way, at its start, standing still): that one will not move for it.
 TEST_F(NavigationTest, HoldsOffATeammateThatGivesWayOnItsWayAhead) {
   const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
   const Eigen::Vector2d teammate(5.0, 1.5);  // in the door
-  const auto closest = [&](bool plan_around, int* held) {
+  // The closest approach within `duration_s`.
+  const auto closest = [&](bool plan_around, int* held, double duration_s = 10.0) {
     Navigation nav(options_);
     Unicycle robot;
     robot.pose = {2.5, 1.5, 0.0};
@@ -645,7 +646,7 @@ TEST_F(NavigationTest, HoldsOffATeammateThatGivesWayOnItsWayAhead) {
     if (plan_around) nav.setPlanAround({teammate});
     double nearest = 1e9;
     *held = 0;
-    for (; now < 10.0; now += kDt) {
+    for (; now < duration_s; now += kDt) {
       const NavigationStep step = nav.update(now, robot.pose, costmap, false, {teammate});
       *held += step.reason.find("holding") != std::string::npos;
       robot.step(step.command, kDt);
@@ -658,6 +659,9 @@ TEST_F(NavigationTest, HoldsOffATeammateThatGivesWayOnItsWayAhead) {
   EXPECT_GT(held, 0);
   EXPECT_LT(closest(true, &held), 1.0);  // a teammate that will not move: the robot goes on
   EXPECT_EQ(held, 0);
+  // The hold is over after give_way_hold_s: where two can pass side by side it must not last.
+  EXPECT_LT(closest(false, &held, 10.0 + options_.give_way_hold_s), 1.0);
+  EXPECT_LE(held, std::lround(options_.give_way_hold_s / kDt) + 2);
 }
 
 // max_yields bounds the yields that did not work (the teammate never cleared the way), not the
