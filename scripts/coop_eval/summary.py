@@ -33,19 +33,55 @@ def stats(values):
 # hospital runs had robots wedged in a door from 40 s to the end, 2.5-9.8 m driven against a
 # median of about 100 m, while the run still finished on the others' coverage.
 STALL_DISTANCE_FRACTION = 0.2
+# It stalled too if it stood within STALL_RADIUS_M of one place, other than while WAITING,
+# FINISHED or FAILED, for at least STALL_STAY_FRACTION of the run: a MultiWave+Wait run had its
+# one exploring robot wedged in the open corridor from 183 s to the 1200 s limit while the four
+# others waited, and against their median distance (4 m) its 12 m looked like driving.
+STALL_RADIUS_M = 0.5
+STALL_STAY_FRACTION = 0.25
+RESTING_STATUSES = ("WAITING", "FINISHED", "FAILED")
+
+
+def longest_stay_s(trajectory, radius_m, end_s):
+    """The longest time a trajectory ([x, y, t] samples, taken as the robot moves) stayed within
+    radius_m of one of its samples; the last sample counts until end_s."""
+    best = 0.0
+    n = len(trajectory)
+    for i in range(n):
+        x, y, t = trajectory[i][:3]
+        j = i
+        while j + 1 < n and math.hypot(trajectory[j + 1][0] - x, trajectory[j + 1][1] - y) <= radius_m:
+            j += 1
+        left = trajectory[j + 1][2] if j + 1 < n else max(end_s or t, t)
+        best = max(best, left - t)
+    return best
 
 
 def stalled_robots(result):
-    """Indices of the robots that stalled in a run (STALL_DISTANCE_FRACTION); [] without data."""
-    distances = (result or {}).get("distance_m") or []
-    waiting = (result or {}).get("waiting_time_s") or []
-    duration = (result or {}).get("exploration_time_s") or (result or {}).get("duration_s")
+    """Indices of the robots that stalled in a run (STALL_DISTANCE_FRACTION, STALL_STAY_FRACTION);
+    [] without data."""
+    result = result or {}
+    distances = result.get("distance_m") or []
+    waiting = result.get("waiting_time_s") or []
+    duration = result.get("exploration_time_s") or result.get("duration_s")
     if len(distances) < 2 or not duration:
         return []
     median = sorted(distances)[len(distances) // 2]
+    trajectories = result.get("trajectories") or []
+    statuses = result.get("time_in_status_s") or []
+    end_s = result.get("end_time_s") or duration
+
+    def stood(i):
+        if i >= len(trajectories) or not trajectories[i]:
+            return False
+        resting = sum(v for k, v in (statuses[i] if i < len(statuses) else {}).items()
+                      if k in RESTING_STATUSES)
+        stay = longest_stay_s(trajectories[i], STALL_RADIUS_M, end_s)
+        return stay - resting >= STALL_STAY_FRACTION * duration
+
     return [i for i, d in enumerate(distances)
-            if d < STALL_DISTANCE_FRACTION * median and
-            (waiting[i] if i < len(waiting) else 0.0) < 0.5 * duration]
+            if (d < STALL_DISTANCE_FRACTION * median and
+                (waiting[i] if i < len(waiting) else 0.0) < 0.5 * duration) or stood(i)]
 
 
 def group_key(record):

@@ -242,9 +242,13 @@ bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhea
 
 bool Navigation::holdWithin(bool wanted, double now_s) {
   if (!wanted) {
-    hold_since_s_.reset();
+    // The encounter is over once no hold was wanted for give_way_hold_s: a replan or a teammate's
+    // pose update drops the wish for a cycle or two, and a clock that restarted then would hold
+    // for ever (hospital: a robot held, followed for a cycle and held again, 90-107 s).
+    if (hold_since_s_ && now_s - hold_wanted_s_ > options_.give_way_hold_s) hold_since_s_.reset();
     return false;
   }
+  hold_wanted_s_ = now_s;
   if (!hold_since_s_) hold_since_s_ = now_s;
   return now_s - *hold_since_s_ < options_.give_way_hold_s;
 }

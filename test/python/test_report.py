@@ -84,6 +84,18 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(summary.stalled_robots({"distance_m": [50.0, 60.0, 70.0],
                                                  "exploration_time_s": 100.0}), [])
         self.assertEqual(summary.stalled_robots({}), [])
+        # A robot that stood 1017 s in one place while exploring (the others waiting: the team's
+        # median distance says nothing), one that stood while WAITING, one parked once FINISHED.
+        stood = {"distance_m": [4.2, 4.0, 12.0], "duration_s": 1200.0, "end_time_s": 1200.2,
+                 "waiting_time_s": [1164.0, 0.0, 21.0],
+                 "time_in_status_s": [{"EXPLORING": 36.0, "WAITING": 1164.0},
+                                      {"EXPLORING": 83.0, "FINISHED": 1117.0},
+                                      {"EXPLORING": 1179.0, "WAITING": 21.0}],
+                 "trajectories": [[[4.0, 5.5, 0.0], [6.0, 5.5, 30.0], [6.2, 5.6, 36.0]],
+                                  [[8.8, 5.5, 0.0], [11.9, 3.1, 83.0]],
+                                  [[11.9, 4.8, 0.0], [10.2, 4.8, 182.9], [10.1, 4.81, 300.0]]]}
+        self.assertEqual(summary.stalled_robots(stood), [2])
+        self.assertAlmostEqual(summary.longest_stay_s(stood["trajectories"][2], 0.5, 1200.2), 1017.3)
         recs = list(batch.read_records(os.path.join(self.out, "runs.jsonl"))[0].values())
         recs[0]["result"].update(wedged)
         md = summary.table_md(recs)

@@ -49,7 +49,7 @@ struct NavigationOptions {
   // for one with right of way (after max_yields, it is waiting for this robot to clear the way).
   // A robot does not drive closer than two robot lengths (1.3 m) along its way to a teammate
   // that gives way to it (one not in setPlanAround's list): that one needs room to turn. Both
-  // holds last at most give_way_hold_s per encounter (until the teammate is out of the way):
+  // holds last at most give_way_hold_s per encounter (it ends when no hold was wanted for as long):
   // where the two can pass side by side (a corridor), a hold that lasts blocks the passing, and
   // robots packed at the start held each other for 400-700 s.
   double give_way_hold_s = 10.0;
@@ -248,7 +248,9 @@ class Navigation {
   double yield_progress_s_ = 0.0;             // when the robot last got closer to the refuge
   std::optional<double> yield_backoff_until_s_;  // a stalled yield backs off until then
   std::optional<double> hold_since_s_;           // holding off a teammate (give_way_hold_s) since
-  // Whether a hold (wanted now) still holds: it starts the clock, which runs until it is not wanted.
+  double hold_wanted_s_ = 0.0;                   // ... and last wanted at
+  // Whether a hold (wanted now) still holds: it starts the clock, which runs until no hold was
+  // wanted for give_way_hold_s.
   bool holdWithin(bool wanted, double now_s);
   int yields_ = 0;
   int waits_ = 0;  // progress timeouts excused by a teammate ahead

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -635,10 +636,13 @@ TEST_F(NavigationTest, HoldsOffATeammateThatGivesWayOnItsWayAhead) {
   const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
   const Eigen::Vector2d teammate(5.0, 1.5);  // in the door
   // The closest approach within `duration_s`.
-  const auto closest = [&](bool plan_around, int* held, double duration_s = 10.0) {
+  // With `flicker`, every third update does not list the teammate (a stale state, a replan).
+  // From `parked` (if given), the robot does not move.
+  const auto closest = [&](bool plan_around, int* held, double duration_s = 10.0, bool flicker = false,
+                           std::optional<Pose2D> parked = std::nullopt) {
     Navigation nav(options_);
     Unicycle robot;
-    robot.pose = {2.5, 1.5, 0.0};
+    robot.pose = parked.value_or(Pose2D{2.5, 1.5, 0.0});
     NavigationGoal goal;
     goal.position = {8.0, 1.5};
     double now = 0.0;
@@ -646,10 +650,12 @@ TEST_F(NavigationTest, HoldsOffATeammateThatGivesWayOnItsWayAhead) {
     if (plan_around) nav.setPlanAround({teammate});
     double nearest = 1e9;
     *held = 0;
-    for (; now < duration_s; now += kDt) {
-      const NavigationStep step = nav.update(now, robot.pose, costmap, false, {teammate});
+    for (int k = 0; now < duration_s; now += kDt, ++k) {
+      const std::vector<Eigen::Vector2d> team =
+          flicker && k % 3 == 0 ? std::vector<Eigen::Vector2d>{} : std::vector<Eigen::Vector2d>{teammate};
+      const NavigationStep step = nav.update(now, robot.pose, costmap, false, team);
       *held += step.reason.find("holding") != std::string::npos;
-      robot.step(step.command, kDt);
+      if (!parked) robot.step(step.command, kDt);
       nearest = std::min(nearest, (robot.pose.translation() - teammate).norm());
     }
     return nearest;
@@ -661,6 +667,11 @@ TEST_F(NavigationTest, HoldsOffATeammateThatGivesWayOnItsWayAhead) {
   EXPECT_EQ(held, 0);
   // The hold is over after give_way_hold_s: where two can pass side by side it must not last.
   EXPECT_LT(closest(false, &held, 10.0 + options_.give_way_hold_s), 1.0);
+  EXPECT_LE(held, std::lround(options_.give_way_hold_s / kDt) + 2);
+  // A teammate missing from an update now and then does not start a new encounter: a robot
+  // that does not move (held 1.2 m off) is held for give_way_hold_s in all.
+  EXPECT_LE(closest(false, &held, 10.0 + options_.give_way_hold_s, true, Pose2D{3.8, 1.5, 0.0}), 1.3);
+  EXPECT_GT(held, 0);
   EXPECT_LE(held, std::lround(options_.give_way_hold_s / kDt) + 2);
 }
 
