@@ -158,8 +158,11 @@ def table_md(records):
         out.write("| " + " | ".join(cells) + " |\n")
     out.write("\nMean ± std [min, max] over the finished runs; finished / all runs "
               "(timeouts, crashes). Stalled robots: over all runs, the robots that drove under "
-              "%d %% of their team's median distance without waiting for most of the run (a "
-              "run's figures then come from a smaller team).\n\n" % round(100 * STALL_DISTANCE_FRACTION))
+              "%d %% of their team's median distance without waiting for most of the run, or "
+              "stood within %g m of one place for %d %% of the run other than while waiting or "
+              "done (a run's figures then come from a smaller team).\n\n" % (
+                  round(100 * STALL_DISTANCE_FRACTION), STALL_RADIUS_M,
+                  round(100 * STALL_STAY_FRACTION)))
     head = ["Strategy", "World", "Runs", "Exploration time (s)", "Size of pose graph",
             "Coverage at end", "t 90% (s)", "t 99% (s)", "Stalled robots"]
     out.write("| " + " | ".join(head) + " |\n")
