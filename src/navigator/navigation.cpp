@@ -373,6 +373,11 @@ bool Navigation::canBackOff(const Costmap& costmap, const Pose2D& pose,
                         options_.recovery_half_width_m);
 }
 
+bool Navigation::canDriveAhead(const Costmap& costmap, const Pose2D& pose) const {
+  return KnownFreeAlong(costmap, pose, 1.0, BackOffM(options_), options_.planner.robot_clearance_radius_m,
+                        options_.recovery_half_width_m);
+}
+
 bool Navigation::yieldStep(double now_s, const Pose2D& pose, const Costmap& costmap,
                            const std::vector<Eigen::Vector2d>& other_robots, NavigationStep* step) {
   if (!rightOfWayOnTheWay() || now_s - *yield_start_s_ >= options_.yield_max_s) return false;
@@ -401,9 +406,7 @@ bool Navigation::yieldStep(double now_s, const Pose2D& pose, const Costmap& cost
     if (!out.reached && step->command.velocity == 0.0 && step->command.turn != 0.0 &&
         narrowAt(costmap, pose.translation())) {
       const bool back = rightOfWayInFront(pose, options_.yield_radius_m);
-      if (back ? canBackOff(costmap, pose, other_robots)
-               : KnownFreeAlong(costmap, pose, 1.0, BackOffM(options_), options_.planner.robot_clearance_radius_m,
-                                options_.recovery_half_width_m)) {
+      if (back ? canBackOff(costmap, pose, other_robots) : canDriveAhead(costmap, pose)) {
         step->command = MotionCommand();
         step->command.velocity = (back ? -1.0 : 1.0) * options_.recovery_backoff_fraction;
         step->reason = kYieldStraightOutReason;
@@ -572,8 +575,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     if (straight && canBackOff(costmap, pose, other_robots)) {
       step.command = BackingOff(options_);
       step.reason = "recovery: backing off";
-    } else if (straight && KnownFreeAlong(costmap, pose, 1.0, BackOffM(options_), options_.planner.robot_clearance_radius_m,
-                                          options_.recovery_half_width_m)) {
+    } else if (straight && canDriveAhead(costmap, pose)) {
       // Cannot back off (a wall, a teammate or unseen ground behind): out ahead instead, where
       // the laser sees. A robot in a door that cannot turn between the jambs gets out of it
       // before it turns (hospital runs: one sat in a door from 67 s to 900 s, turning only).

@@ -47,12 +47,6 @@ struct NavigationOptions {
   // progress for progress_timeout_s with any teammate on its way ahead within yield_radius_m is queued, not
   // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin; not
   // for one with right of way (after max_yields, it is waiting for this robot to clear the way).
-  // A robot does not drive closer than two robot lengths (1.3 m) along its way to a teammate
-  // that gives way to it (one not in setPlanAround's list): that one needs room to turn. Both
-  // holds last at most give_way_hold_s per encounter (it ends when no hold was wanted for as long):
-  // where the two can pass side by side (a corridor), a hold that lasts blocks the passing, and
-  // robots packed at the start held each other for 400-700 s.
-  double give_way_hold_s = 10.0;
   double yield_after_s = 3.0;
   double yield_radius_m = 2.0;
   double yield_clearance_m = 1.5;
@@ -60,8 +54,7 @@ struct NavigationOptions {
   double yield_max_s = 30.0;
   int max_yields = 3;
   // On the way to its refuge it does not drive forward while one of those teammates is in front
-  // of it within yield_clearance_m (it turns on the spot only): its way may cross theirs. At most
-  // give_way_hold_s per encounter (see below).
+  // of it within yield_clearance_m (it turns on the spot only): its way may cross theirs.
   // A yielding robot that gets no min_progress_m closer to its refuge for yield_stall_s (a
   // teammate beside it blocks the turn, or there is no refuge) is standing in the way: it backs
   // straight off (as a recovery does, over ground known free with no teammate behind) for half
@@ -69,6 +62,12 @@ struct NavigationOptions {
   // looks again from where it is (navigator_door in CI: two robots side by side yielding at a
   // door stood still for the whole yield_max_s, blocking the one in the door).
   double yield_stall_s = 5.0;
+  // A robot does not drive closer than two robot lengths (1.3 m) along its way to a teammate
+  // that gives way to it (one not in setPlanAround's list): that one needs room to turn. This
+  // hold and the yielding robot's above last at most give_way_hold_s per encounter (it ends when
+  // no hold was wanted for as long): where the two can pass side by side (a corridor), a hold
+  // that lasts blocks the passing, and robots packed at the start held each other for 400-700 s.
+  double give_way_hold_s = 10.0;
   // Robots packed together (at the team's start) leave in turn, in DepartureOrder: until its
   // first goal is under way, a robot holds while a teammate that leaves before it is within
   // departure_clearance_m, at most departure_max_wait_s. Robots 1 m apart can each turn in place
@@ -227,6 +226,8 @@ class Navigation {
   // ground it covers known free.
   bool canBackOff(const Costmap& costmap, const Pose2D& pose,
                   const std::vector<Eigen::Vector2d>& other_robots) const;
+  // Whether the same straight move ahead covers ground known free (the laser sees teammates there).
+  bool canDriveAhead(const Costmap& costmap, const Pose2D& pose) const;
 
   const NavigationOptions options_;
   Planner planner_;
