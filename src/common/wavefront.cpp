@@ -135,8 +135,12 @@ void Wavefront::run(const std::vector<WavefrontSource>& sources, const Wavefront
       continue;
     starts_.push_back({s.initial_cost, static_cast<int32_t>(i), s.cell, s.label});
   }
-  const bool multi = starts_.size() > 1;
-  // Several sources: `label` tracks the owners while running. One source: filled at the end.
+  // Several sources: `label` tracks the owners while running (the parents' tie rule needs them
+  // too); with neither labels nor parents asked for, the wave is one from a virtual source
+  // joined to them all, which leaves the costs the same and skips the label array. One source:
+  // labels filled at the end.
+  const bool multi =
+      starts_.size() > 1 && (options.record_labels || options.record_parents);
   if ((multi || options.record_labels) && result->label.size() != n) result->label.assign(n, -1);
   if (!starts_.empty()) {
     std::sort(starts_.begin(), starts_.end(), [](const Start& a, const Start& b) {
@@ -169,7 +173,8 @@ void Wavefront::run(const std::vector<WavefrontSource>& sources, const Wavefront
       std::sort(bounds_.begin(), bounds_.end());
     }
     stop_at_once_ = !options.settle_cells.empty() && settle_remaining_ == 0;
-    const bool towards_goal = options.goal_cell >= 0 && static_cast<size_t>(options.goal_cell) < n && !multi;
+    const bool towards_goal = options.goal_cell >= 0 && static_cast<size_t>(options.goal_cell) < n &&
+                              starts_.size() == 1;
     if (towards_goal)
       options.record_parents ? run<false, true, true>(options, result) : run<false, false, true>(options, result);
     else if (multi)

@@ -81,7 +81,9 @@ struct WavefrontOptions {
   bool record_parents = true;
   // Fill WavefrontResult::order; off saves time (a sort per cost bucket).
   bool record_order = true;
-  // Fill WavefrontResult::label; off leaves it empty and saves a pass over the grid.
+  // Fill WavefrontResult::label; off leaves it empty and saves a pass over the grid. Off with
+  // record_parents off and several sources: the costs alone (the least over the sources), at
+  // the cost of a one-source wave (no owner is tracked while running).
   bool record_labels = true;
 };
 

@@ -121,7 +121,7 @@ std::vector<int> MinPosRanks(const StrategyInput& in) {
       for (size_t k = 0; k < frontier.cells.size(); ++k)
         d = std::min(d, in.team_cost[i][static_cast<size_t>(frontier.first) + k]);
       if (d == kUnreached) continue;
-      if (d < own || (d == own && in.team[i].robot_id < in.robot_id)) ++ranks[f];
+      if (CloserThanThisRobot(d, in.team[i].robot_id, own, in.robot_id)) ++ranks[f];
     }
   }
   return ranks;
@@ -130,6 +130,9 @@ std::vector<int> MinPosRanks(const StrategyInput& in) {
 StrategyDecision MinPosStrategy::decide(const StrategyInput& in) {
   StrategyDecision trivial;
   if (TrivialDecision(in, &trivial)) return trivial;
+  if (in.rank_zero_frontier >= 0 && in.team_cost.empty())  // the waves found it: no ranks needed
+    return MakeTarget(in, in.frontiers[static_cast<size_t>(in.rank_zero_frontier)].first,
+                      "frontier of lowest rank 0");
   const std::vector<int> ranks = MinPosRanks(in);
   size_t best = 0;
   for (size_t f = 1; f < in.frontiers.size(); ++f)

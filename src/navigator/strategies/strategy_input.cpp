@@ -204,10 +204,9 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       if (team_cells[i] >= 0 && team[i].status != robot_status::kWaiting)
         robots.emplace_back(team[i].robot_id, team_cells[i]);
     std::sort(robots.begin(), robots.end());
-    // Whether a teammate's wave claims a frontier cell from this robot: it arrives cheaper, or at
-    // the same cost with the smaller robot id.
+    // Whether a teammate's wave claims a frontier cell from this robot.
     const auto claims = [robot_id](uint32_t theirs, uint32_t mine, int their_id) {
-      return theirs < mine || (theirs == mine && their_id < robot_id);
+      return CloserThanThisRobot(theirs, their_id, mine, robot_id);
     };
     in.multiwave_owner.assign(static_cast<size_t>(in.frontier_cell_count), robot_id);
     if (!robots.empty()) {
@@ -261,7 +260,36 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       bound = std::max(bound, f.travel_cost);
       cell_bounds.insert(cell_bounds.end(), f.cells.size(), f.travel_cost);
     }
-    for (size_t i = 0; i < team.size(); ++i) {
+    if (needs.until_decided && !ws.team_was_closer_everywhere) {
+      // MinPos's answer, if some frontier has rank 0, is the first such: one wave from all
+      // members together finds it. A member's source costs 1 more when its id is larger than
+      // this robot's, so CloserThanThisRobot is "arrives at a cost <= the frontier's
+      // travel_cost" (costs are integers).
+      std::vector<WavefrontSource> sources;
+      for (size_t i = 0; i < team.size(); ++i)
+        if (team_cells[i] >= 0)
+          sources.push_back({team_cells[i], team[i].robot_id, team[i].robot_id > robot_id ? 1u : 0u});
+      // Read once every cell of cost <= the frontier's travel_cost is settled.
+      const auto claimed = [&](const Frontier& f) {
+        for (const int cell : f.cells)
+          if (other.cost[static_cast<size_t>(cell)] <= f.travel_cost) return true;
+        return false;
+      };
+      size_t next = 0;  // the frontiers before it are claimed
+      const auto first_unclaimed = [&](uint64_t settled_below) {
+        for (; next < in.frontiers.size() && in.frontiers[next].travel_cost < settled_below; ++next)
+          if (!claimed(in.frontiers[next])) return true;
+        return false;
+      };
+      if (!sources.empty()) {
+        Wave(&ws.wavefront, sources, frontier_cells, bound, &other, false, cell_bounds,
+             first_unclaimed);
+        // After the stop `next` is unclaimed; a wave that ran out has settled every cell read.
+        while (next < in.frontiers.size() && claimed(in.frontiers[next])) ++next;
+      }
+      if (next < in.frontiers.size()) in.rank_zero_frontier = static_cast<int>(next);
+    }
+    for (size_t i = 0; i < team.size() && in.rank_zero_frontier < 0; ++i) {
       if (team_cells[i] < 0) {
         in.team_cost.push_back(unreached);
         continue;
@@ -269,6 +297,20 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       Wave(&ws.wavefront, {{team_cells[i], team[i].robot_id, 0}}, frontier_cells, bound, &other,
            false, cell_bounds);
       in.team_cost.push_back(AtFrontierCells(in, other.cost));
+    }
+    if (needs.until_decided) {
+      // Some frontier with no member closer than this robot?
+      bool rank_zero = in.rank_zero_frontier >= 0;
+      for (size_t f = 0; f < in.frontiers.size() && !rank_zero; ++f) {
+        const Frontier& frontier = in.frontiers[f];
+        bool closer = false;
+        for (size_t i = 0; i < team.size() && !closer; ++i)
+          for (size_t k = 0; k < frontier.cells.size() && !closer; ++k)
+            closer = CloserThanThisRobot(in.team_cost[i][static_cast<size_t>(frontier.first) + k],
+                                         team[i].robot_id, frontier.travel_cost, robot_id);
+        rank_zero = !closer;
+      }
+      ws.team_was_closer_everywhere = !rank_zero;
     }
   }
   if (needs.target_waves) {

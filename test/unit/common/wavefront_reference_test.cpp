@@ -361,8 +361,9 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
       for (int i = 0; i < g.size(); ++i)
         if (ref.cost[i] < bound) {
           EXPECT_EQ(r.cost[i], ref.cost[i]) << what << " cell " << i;
-          if (valid_sources > 1)  // while running: the source's position in the list
+          if (valid_sources > 1) {  // while running: the source's position in the list
             EXPECT_EQ(sources[static_cast<size_t>(r.label[i])].label, ref.label[i]) << what;
+          }
         }
       last = bound;
       ++calls;
@@ -377,6 +378,47 @@ TEST(WavefrontReference, EarlyStopsKeepEverySettledCellExact) {
   }
   EXPECT_GT(cut_by_bounds, 50);  // settle_bounds did stop waves early
   EXPECT_GT(stopped_by_check, 50);  // stop_before did stop waves early
+}
+
+// Without labels and parents several sources run as one wave (no owner tracked): the costs are
+// the reference's, in full (FullWaveMatchesTheReferenceExactly) and after early stops, with odd
+// initial costs too (MinPos's team wave offsets sources by 1 to break ties by robot id).
+TEST(WavefrontReference, SeveralSourcesWithoutLabelsOrParentsStopEarlyExactly) {
+  std::mt19937 rng(16);
+  Wavefront wavefront;
+  WavefrontResult r;
+  int several = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const GridGeometry g = RandomGeometry(rng);
+    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
+    std::vector<WavefrontSource> sources = RandomSources(g, rng);
+    for (WavefrontSource& s : sources) s.initial_cost += static_cast<uint32_t>(rng() % 2);
+    const Reference ref = Dijkstra(g, penalty, sources);
+    wavefront.setGrid(g, penalty);
+    several += sources.size() > 1;
+    WavefrontOptions stop;
+    stop.record_labels = false;
+    stop.record_parents = false;
+    uint32_t bound = 0;
+    std::uniform_int_distribution<int> cell(0, g.size() - 1);
+    for (int k = 0; k < 5; ++k) {
+      stop.settle_cells.push_back(cell(rng));
+      stop.settle_bounds.push_back(std::uniform_int_distribution<uint32_t>(0, 20000)(rng));
+      const int c = stop.settle_cells.back();
+      if (ref.cost[c] != kUnreached)
+        bound = std::max(bound, std::min(ref.cost[c], stop.settle_bounds.back()));
+    }
+    wavefront.recompute(sources, stop, &r);
+    const std::string what = "trial " + std::to_string(trial);
+    ASSERT_TRUE(r.label.empty() && r.parent.empty()) << what;
+    for (int i = 0; i < g.size(); ++i) {
+      if (ref.cost[i] <= bound) {
+        ASSERT_EQ(r.cost[i], ref.cost[i]) << what << " cell " << i;
+      }
+      ASSERT_TRUE(r.cost[i] == ref.cost[i] || r.cost[i] == kUnreached) << what << " cell " << i;
+    }
+  }
+  EXPECT_GT(several, 100);
 }
 
 // recompute() into one result, wave after wave (early stops, labels, parents on and off, grids

@@ -54,7 +54,8 @@ class MultiWaveWaitStrategy : public BuiltinStrategy {
 // its own travel cost, then frontier order.
 class MinPosStrategy : public BuiltinStrategy {
  public:
-  StrategyNeeds needs() const override { return {false, true, false}; }
+  // until_decided: the ranks are computed only when no frontier has rank 0.
+  StrategyNeeds needs() const override { return {false, true, false, true}; }
   StrategyDecision decide(const StrategyInput& input) override;
   std::string name() const override { return "minpos"; }
 };
@@ -79,7 +80,8 @@ class GlobalUtilityStrategy : public BuiltinStrategy {
   std::string name() const override { return "global_utility"; }
 };
 
-// The ranks MinPos uses, exposed for tests: rank[f] for every frontier f of the input.
+// The ranks MinPos uses, exposed for tests: rank[f] for every frontier f of the input, from
+// team_cost (all 0 where it is empty: see StrategyInput::rank_zero_frontier).
 std::vector<int> MinPosRanks(const StrategyInput& input);
 // The utilities the utility strategies use (before travel cost), one per flattened frontier cell.
 std::vector<double> LocalUtilities(const StrategyInput& input, const StrategyOptions& options);

@@ -24,6 +24,13 @@ constexpr uint8_t kFinished = 4;
 constexpr uint8_t kFailed = 5;
 }  // namespace robot_status
 
+// Whether a team member whose travel cost to a frontier cell (or frontier) is `theirs` is closer
+// to it than this robot at `mine`: cheaper, or as cheap with the smaller robot id. The one rule
+// of MultiWave's owners and MinPos's ranks.
+inline bool CloserThanThisRobot(uint32_t theirs, int their_id, uint32_t mine, int my_id) {
+  return theirs < mine || (theirs == mine && their_id < my_id);
+}
+
 // Another robot, as its last RobotState said (pose and target in the map frame).
 struct TeamMemberState {
   int robot_id = -1;
@@ -44,6 +51,10 @@ struct StrategyNeeds {
   // full wave would make the same decision): once the nearest frontier cell (least own cost,
   // then smaller grid index) that this robot owns is known; cells of greater own cost may then
   // read this robot as owner. Off (the default, e.g. for plugins): multiwave_owner is complete.
+  // With team_waves (MinPos): one wave from all team members together first looks for a
+  // frontier none of them is at least as close to as this robot (rank 0, MinPos's answer when
+  // there is one: the first such in `frontiers`); the waves per member then run only if there
+  // is none (see StrategyInput::rank_zero_frontier).
   bool until_decided = false;
   // The own travel cost of every frontier cell. Off (nearest frontier): the own wave stops at
   // the first frontier, whose closest cell and travel_cost are exact. Every frontier is still
@@ -82,6 +93,12 @@ struct StrategyInput {
   // than this robot does not count), and kUnreached where its wave does not get (e.g. no
   // passable cell near its pose).
   std::vector<std::vector<uint32_t>> team_cost;
+  // needs.team_waves with needs.until_decided: the first frontier (index into `frontiers`) that
+  // no team member is at least as close to as this robot (MinPos's rule: equal cost counts for
+  // the smaller robot id), and team_cost is then left empty; -1 if every frontier has a member
+  // that close or the ranks were computed at once (team_cost is then complete, as without
+  // until_decided; see StrategyWorkspace::team_was_closer_everywhere), or it was not asked for.
+  int rank_zero_frontier = -1;
   // needs.target_waves: target_cost[i][j] = travel cost from team[i]'s target to frontier cell j
   // (all kUnreached if team[i] has no target or it is not near a passable cell).
   std::vector<std::vector<uint32_t>> target_cost;
@@ -159,18 +176,25 @@ struct StrategyInputOptions {
 };
 // Scratch buffers BuildStrategyInput reuses from one decision to the next (waves over a
 // 1.6M-cell map need not reallocate their arrays every time). Holds no result: any workspace, or
-// none, gives the same input. One per exploration loop; not thread-safe.
+// none, gives the same decisions, and the same input but for which of MinPos's two forms
+// (rank_zero_frontier or team_cost) it takes. One per exploration loop; not thread-safe.
 struct StrategyWorkspace {
   Wavefront wavefront;
   std::vector<uint8_t> reachable;  // the cells the own wave can reach (Wavefront::markReachable)
   WavefrontResult own;    // the robot's own wave
   WavefrontResult other;  // the multiwave, team and target waves, one after the other
+  // A hint on the order of MinPos's waves: the last input built here had a team member closer
+  // than this robot to every frontier (no rank 0). Such a lock lasts (a team starting side by
+  // side), so the next input computes the ranks at once, without first the team's wave that
+  // looks for a frontier of rank 0 (which would then cost one wave more than the ranks alone).
+  bool team_was_closer_everywhere = false;
 };
 // The waves stop as soon as they have what the input needs: the own wave once it has settled
 // every frontier cell (the reachable cells are found first, by Wavefront::markReachable), or
 // without all_frontier_costs once it has settled the first frontier's closest cell; the
 // target waves once they have settled every frontier cell (one wave per distinct target cell);
-// the team waves (MinPos) also at each frontier's travel_cost; the MultiWave runs from the
+// the team waves (MinPos) also at each frontier's travel_cost, and with until_decided one wave of
+// all members (costs only) at the first frontier of rank 0; the MultiWave runs from the
 // teammates only (the own costs are the own wave's) and stops at each frontier cell's own cost.
 StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pose2D& pose,
                                  const std::vector<TeamMemberState>& team, double now_s,

@@ -148,7 +148,8 @@ TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
   std::mt19937 rng(22);
   const StrategyInputOptions options = testing::TestInputOptions();
   StrategyWorkspace workspace;
-  int compared = 0, owners_cut = 0, locks = 0;
+  int compared = 0, owners_cut = 0, locks = 0, rank_zero = 0, ranked = 0, ranked_after_hint = 0;
+  bool hint_before = false;
   for (int trial = 0; trial < 120; ++trial) {
     std::vector<int> free_cells;
     const Costmap c = TrialCostmap(trial, &rng, &free_cells);
@@ -192,13 +193,34 @@ TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
         owners_cut += early.multiwave_owner[j] != full.multiwave_owner[j];
       }
     }
-    // The team waves do not stop at the decision: MinPos's ranks stay exact.
-    EXPECT_EQ(MinPosRanks(early), MinPosRanks(full)) << what;
+    // MinPos: one wave of the whole team finds the first frontier of rank 0; the ranks are
+    // computed (exactly) when there is none, or at once after a workspace's lock (the hint
+    // carries over from trial to trial here).
+    const std::vector<int> ranks = MinPosRanks(full);
+    const auto zero = std::find(ranks.begin(), ranks.end(), 0);
+    const bool hinted = hint_before;
+    hint_before = workspace.team_was_closer_everywhere;
+    EXPECT_EQ(hint_before, zero == ranks.end()) << what;
+    if (early.team_cost.empty()) {
+      ASSERT_NE(zero, ranks.end()) << what;
+      EXPECT_EQ(early.rank_zero_frontier, zero - ranks.begin()) << what;
+      EXPECT_FALSE(hinted) << what;
+      ++rank_zero;
+    } else {
+      EXPECT_EQ(early.rank_zero_frontier, -1) << what;
+      EXPECT_EQ(MinPosRanks(early), ranks) << what;
+      EXPECT_TRUE(hinted || zero == ranks.end()) << what;
+      ranked += zero == ranks.end();
+      ranked_after_hint += hinted && zero != ranks.end();
+    }
   }
   EXPECT_GT(compared, 200);
   // Both cases came up: the stop cut waves short, and locks occurred.
   EXPECT_GT(owners_cut, 0);
   EXPECT_GT(locks, 0);
+  EXPECT_GT(rank_zero, 0);  // MinPos skipped the ranks, needed them, and computed them at once
+  EXPECT_GT(ranked, 0);     // after a lock
+  EXPECT_GT(ranked_after_hint, 0);
 }
 
 // Without all_frontier_costs (nearest frontier) the own wave grows only until it holds a
