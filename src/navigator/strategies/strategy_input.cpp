@@ -76,6 +76,13 @@ int ApplyBlacklist(const GridGeometry& g, const std::vector<BlacklistedPoint>& b
   return removed;
 }
 
+// A source of a wave of several team members at once, costs only: a member's source costs 1 more
+// when its id is larger than this robot's, so a member is CloserThanThisRobot to a cell exactly
+// when the wave arrives there at a cost <= this robot's (costs are integers).
+WavefrontSource ClaimSource(int cell, int member_id, int robot_id) {
+  return {cell, member_id, member_id > robot_id ? 1u : 0u};
+}
+
 }  // namespace
 
 int StrategyInput::cellAt(int flat_index) const {
@@ -204,48 +211,48 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       if (team_cells[i] >= 0 && team[i].status != robot_status::kWaiting)
         robots.emplace_back(team[i].robot_id, team_cells[i]);
     std::sort(robots.begin(), robots.end());
-    // Whether a teammate's wave claims a frontier cell from this robot.
-    const auto claims = [robot_id](uint32_t theirs, uint32_t mine, int their_id) {
-      return CloserThanThisRobot(theirs, their_id, mine, robot_id);
-    };
     in.multiwave_owner.assign(static_cast<size_t>(in.frontier_cell_count), robot_id);
-    if (!robots.empty()) {
+    if (!robots.empty() && !needs.until_decided) {
+      // The owners: a labelled wave.
       std::vector<WavefrontSource> sources;
       for (const auto& [id, cell] : robots) sources.push_back({cell, id, 0});
       const bool multi = sources.size() > 1;
-      std::function<bool(uint64_t)> stop_before;
-      std::vector<int> by_own_cost;  // flattened cells in the order MultiWave's choice tries them
-      size_t next = 0;
-      if (needs.until_decided) {
-        by_own_cost.resize(frontier_cells.size());
-        std::iota(by_own_cost.begin(), by_own_cost.end(), 0);
-        std::sort(by_own_cost.begin(), by_own_cost.end(), [&](int a, int b) {
-          return in.own_cost[a] != in.own_cost[b] ? in.own_cost[a] < in.own_cost[b]
-                                                  : frontier_cells[a] < frontier_cells[b];
-        });
-        // Once every cell cheaper than `bound` is settled, a frontier cell of own cost below it
-        // that no teammate claims is this robot's: the first such cell is MultiWave's choice.
-        stop_before = [&](uint64_t bound) {
-          for (; next < by_own_cost.size() && in.own_cost[by_own_cost[next]] < bound; ++next) {
-            const size_t j = static_cast<size_t>(by_own_cost[next]);
-            const size_t cell = static_cast<size_t>(frontier_cells[j]);
-            const uint32_t theirs = other.cost[cell], mine = in.own_cost[j];
-            if (theirs > mine) return true;  // unreached or tentative: beyond `bound` > mine
-            const int owner = sources[multi ? static_cast<size_t>(other.label[cell]) : 0].label;
-            if (!claims(theirs, mine, owner)) return true;
-          }
-          return false;
-        };
-      }
-      Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other, multi, in.own_cost,
-           std::move(stop_before));
+      Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other, multi, in.own_cost);
       for (int j = 0; j < in.frontier_cell_count; ++j) {
         const size_t cell = static_cast<size_t>(frontier_cells[static_cast<size_t>(j)]);
         const uint32_t theirs = other.cost[cell], mine = in.own_cost[static_cast<size_t>(j)];
         if (theirs == kUnreached) continue;
         const int owner = multi ? other.label[cell] : sources.front().label;
-        if (claims(theirs, mine, owner)) in.multiwave_owner[static_cast<size_t>(j)] = owner;
+        if (CloserThanThisRobot(theirs, owner, mine, robot_id))
+          in.multiwave_owner[static_cast<size_t>(j)] = owner;
       }
+    } else if (!robots.empty()) {
+      // The decision needs only which cells are this robot's: a wave of costs only, which stops
+      // once MultiWave's choice is certain.
+      std::vector<WavefrontSource> sources;
+      for (const auto& [id, cell] : robots) sources.push_back(ClaimSource(cell, id, robot_id));
+      std::vector<int> by_own_cost(frontier_cells.size());  // the order MultiWave tries cells in
+      std::iota(by_own_cost.begin(), by_own_cost.end(), 0);
+      std::sort(by_own_cost.begin(), by_own_cost.end(), [&](int a, int b) {
+        return in.own_cost[a] != in.own_cost[b] ? in.own_cost[a] < in.own_cost[b]
+                                                : frontier_cells[a] < frontier_cells[b];
+      });
+      // Once every cell cheaper than `bound` is settled, a frontier cell of own cost below it
+      // that no teammate claims is this robot's: the first such cell is MultiWave's choice.
+      size_t next = 0;
+      const auto decided = [&](uint64_t bound) {
+        for (; next < by_own_cost.size() && in.own_cost[by_own_cost[next]] < bound; ++next) {
+          const size_t j = static_cast<size_t>(by_own_cost[next]);
+          if (other.cost[static_cast<size_t>(frontier_cells[j])] > in.own_cost[j]) return true;
+        }
+        return false;
+      };
+      Wave(&ws.wavefront, sources, frontier_cells, kUnreached - 1, &other, false, in.own_cost,
+           decided);
+      for (int j = 0; j < in.frontier_cell_count; ++j)
+        if (other.cost[static_cast<size_t>(frontier_cells[static_cast<size_t>(j)])] <=
+            in.own_cost[static_cast<size_t>(j)])
+          in.multiwave_owner[static_cast<size_t>(j)] = kAnotherRobot;
     }
   }
   const std::vector<uint32_t> unreached(static_cast<size_t>(in.frontier_cell_count), kUnreached);
@@ -262,13 +269,10 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     }
     if (needs.until_decided && !ws.team_was_closer_everywhere) {
       // MinPos's answer, if some frontier has rank 0, is the first such: one wave from all
-      // members together finds it. A member's source costs 1 more when its id is larger than
-      // this robot's, so CloserThanThisRobot is "arrives at a cost <= the frontier's
-      // travel_cost" (costs are integers).
+      // members together (ClaimSource) finds it.
       std::vector<WavefrontSource> sources;
       for (size_t i = 0; i < team.size(); ++i)
-        if (team_cells[i] >= 0)
-          sources.push_back({team_cells[i], team[i].robot_id, team[i].robot_id > robot_id ? 1u : 0u});
+        if (team_cells[i] >= 0) sources.push_back(ClaimSource(team_cells[i], team[i].robot_id, robot_id));
       // Read once every cell of cost <= the frontier's travel_cost is settled.
       const auto claimed = [&](const Frontier& f) {
         for (const int cell : f.cells)

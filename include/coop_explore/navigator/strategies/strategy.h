@@ -31,6 +31,10 @@ inline bool CloserThanThisRobot(uint32_t theirs, int their_id, uint32_t mine, in
   return theirs < mine || (theirs == mine && their_id < my_id);
 }
 
+// StrategyInput::multiwave_owner of a cell some team member owns, when the waves were asked to
+// decide only (StrategyNeeds::until_decided).
+constexpr int32_t kAnotherRobot = -2;
+
 // Another robot, as its last RobotState said (pose and target in the map frame).
 struct TeamMemberState {
   int robot_id = -1;
@@ -50,7 +54,8 @@ struct StrategyNeeds {
   // The MultiWave may stop as soon as MultiWave's rule has its answer (branch and bound: the
   // full wave would make the same decision): once the nearest frontier cell (least own cost,
   // then smaller grid index) that this robot owns is known; cells of greater own cost may then
-  // read this robot as owner. Off (the default, e.g. for plugins): multiwave_owner is complete.
+  // read this robot as owner, and cells of another robot read kAnotherRobot (the wave tracks no
+  // owners). Off (the default, e.g. for plugins): multiwave_owner is complete.
   // With team_waves (MinPos): one wave from all team members together first looks for a
   // frontier none of them is at least as close to as this robot (rank 0, MinPos's answer when
   // there is one: the first such in `frontiers`); the waves per member then run only if there
@@ -85,7 +90,8 @@ struct StrategyInput {
 
   std::vector<uint32_t> own_cost;  // this robot's travel cost to each frontier cell
   // needs.multiwave: robot id whose wave settles each frontier cell in the MultiWave (sources:
-  // this robot and every team member, by robot id), -1 if none.
+  // this robot and every team member, by robot id), -1 if none. With needs.until_decided only
+  // this robot's cells are told apart: the others read kAnotherRobot.
   std::vector<int32_t> multiwave_owner;
   // needs.team_waves: team_cost[i][j] = travel cost of team[i] to frontier cell j, exact where it
   // is <= the travel_cost of j's frontier (own cost of the frontier's closest cell), else exact

@@ -185,12 +185,15 @@ TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
                              full.cellAt(j) < full.cellAt(chosen))))
         chosen = j;
     locks += chosen < 0;
+    // Owners: this robot's cells exact up to the own cost of the chosen cell, the others read
+    // kAnotherRobot; beyond, also this robot where the wave stopped before them.
     for (int j = 0; j < full.frontier_cell_count; ++j) {
+      const int32_t expected = mine(full, j) ? 2 : kAnotherRobot;
       if (chosen < 0 || full.own_cost[j] <= full.own_cost[chosen]) {
-        EXPECT_EQ(early.multiwave_owner[j], full.multiwave_owner[j]) << what << " cell " << j;
+        EXPECT_EQ(early.multiwave_owner[j], expected) << what << " cell " << j;
       } else {
-        EXPECT_TRUE(early.multiwave_owner[j] == full.multiwave_owner[j] || mine(early, j)) << what;
-        owners_cut += early.multiwave_owner[j] != full.multiwave_owner[j];
+        EXPECT_TRUE(early.multiwave_owner[j] == expected || mine(early, j)) << what;
+        owners_cut += early.multiwave_owner[j] != expected;
       }
     }
     // MinPos: one wave of the whole team finds the first frontier of rank 0; the ranks are
