@@ -162,6 +162,12 @@ double BackOffM(const NavigationOptions& o) {
   return o.recovery_backoff_fraction * o.follower.max_linear_velocity_mps * 0.5 * o.recovery_duration_s;
 }
 
+// A recovery's straight move is given up when it has not got the robot this far along it [m]
+// in this long [s]: at the back-off speed (0.3 x 0.75 m/s, reached at 0.3 m/s^2) a Pioneer would
+// be 0.25 m along, and slowed to a tenth near walls still 0.03 m.
+constexpr double kRefusedAfterS = 1.5;
+constexpr double kRefusedMoveM = 0.02;
+
 // Straight back at the recovery speed (the caller checks canBackOff).
 MotionCommand BackingOff(const NavigationOptions& o) {
   MotionCommand command;
@@ -572,18 +578,38 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     // (hospital runs: robots sat in a door for 400-740 s). The recovery drives straight on out
     // of the narrow part, for its whole length if need be, and turns only where there is room.
     const bool straight = elapsed < 0.5 * options_.recovery_duration_s || narrowAt(costmap, pose.translation());
-    if (straight && canBackOff(costmap, pose, other_robots)) {
+    // The operator does not carry out a move its laser shows would touch (a wall corner the map
+    // puts a cell off, the body askew beside a wall): repeating it gets nowhere (hospital runs:
+    // a robot 0.4 m from a corridor wall was told to back off for 800 s and never moved). A
+    // straight move that has not got the robot kRefusedMoveM along it in kRefusedAfterS is
+    // given up for the rest of the recovery.
+    if (recovery_direction_ != 0 && now_s - recovery_direction_since_s_ >= kRefusedAfterS &&
+        recovery_direction_ * (pose.translation() - recovery_direction_from_)
+                                      .dot(Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta))) <
+            kRefusedMoveM) {
+      (recovery_direction_ < 0 ? recovery_back_refused_ : recovery_ahead_refused_) = true;
+      recovery_direction_ = 0;
+    }
+    int direction = 0;
+    if (straight && !recovery_back_refused_ && canBackOff(costmap, pose, other_robots)) {
       step.command = BackingOff(options_);
       step.reason = "recovery: backing off";
-    } else if (straight && canDriveAhead(costmap, pose)) {
+      direction = -1;
+    } else if (straight && !recovery_ahead_refused_ && canDriveAhead(costmap, pose)) {
       // Cannot back off (a wall, a teammate or unseen ground behind): out ahead instead, where
       // the laser sees. A robot in a door that cannot turn between the jambs gets out of it
       // before it turns (hospital runs: one sat in a door from 67 s to 900 s, turning only).
       step.command.velocity = options_.recovery_backoff_fraction;
       step.reason = "recovery: driving ahead";
+      direction = 1;
     } else {
       step.command.turn = out.command.turn;
       step.reason = "recovery: turning towards the path";
+    }
+    if (direction != recovery_direction_) {
+      recovery_direction_ = direction;
+      recovery_direction_since_s_ = now_s;
+      recovery_direction_from_ = pose.translation();
     }
     return step;
   }
@@ -619,6 +645,8 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     }
     ++recoveries_;
     recovery_start_s_ = now_s;
+    recovery_direction_ = 0;
+    recovery_back_refused_ = recovery_ahead_refused_ = false;
     step.status = NavigationStatus::kRecovering;
     step.reason = why.str() + ": recovery " + std::to_string(recoveries_) + " of " +
                   std::to_string(options_.max_recoveries);

@@ -240,6 +240,13 @@ class Navigation {
   double last_progress_s_ = 0.0;
   int recoveries_ = 0;
   std::optional<double> recovery_start_s_;
+  // The recovery's straight move under way (-1 back, +1 ahead, 0 none), since when and from
+  // where; a straight move the robot does not carry out is given up for the rest of the recovery.
+  int recovery_direction_ = 0;
+  double recovery_direction_since_s_ = 0.0;
+  Eigen::Vector2d recovery_direction_from_ = Eigen::Vector2d::Zero();
+  bool recovery_back_refused_ = false;
+  bool recovery_ahead_refused_ = false;
   size_t followed_segment_ = 0;
   std::vector<Eigen::Vector2d> right_of_way_;
   std::vector<Eigen::Vector2d> right_of_way_targets_;

@@ -40,14 +40,24 @@ class NavigationTest : public ::testing::Test {
   }
 
   // The recovery's commands (velocity, reason) of a robot held at `pose` from now_ until its first
-  // recovery is over.
-  std::vector<std::pair<double, std::string>> RecoveryCommands(Navigation* nav, const Pose2D& pose,
-                                                               const Costmap& costmap) {
+  // recovery is over; with `straight_moves` it carries out the recovery's straight moves (only
+  // those: it stays at `pose` until the recovery, and does not turn).
+  std::vector<std::pair<double, std::string>> RecoveryCommands(Navigation* nav, Pose2D pose,
+                                                               const Costmap& costmap,
+                                                               bool straight_moves = false,
+                                                               std::vector<Pose2D>* poses = nullptr) {
     std::vector<std::pair<double, std::string>> seen;
     for (; now_ < options_.progress_timeout_s + options_.recovery_duration_s; now_ += kDt) {
       const NavigationStep step = nav->update(now_, pose, costmap, false, {});
-      if (step.status == NavigationStatus::kRecovering && step.reason.rfind("recovery:", 0) == 0)
+      if (step.status == NavigationStatus::kRecovering && step.reason.rfind("recovery:", 0) == 0) {
         seen.emplace_back(step.command.velocity, step.reason);
+        if (poses) poses->push_back(pose);
+        if (straight_moves) {
+          const double along = step.command.velocity * options_.follower.max_linear_velocity_mps * kDt;
+          pose.x += along * std::cos(pose.theta);
+          pose.y += along * std::sin(pose.theta);
+        }
+      }
     }
     return seen;
   }
@@ -389,12 +399,47 @@ TEST_F(NavigationTest, RecoveryInADoorDrivesStraightOutBeforeItTurns) {
   NavigationGoal goal;
   goal.position = {2.0, 1.5};  // back through the door: the path starts with a half turn
   ASSERT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
-  const auto seen = RecoveryCommands(&nav, pose, costmap);
+  std::vector<Pose2D> poses;
+  const auto seen = RecoveryCommands(&nav, pose, costmap, true, &poses);
   ASSERT_GT(seen.size(), 30u);
-  for (const auto& [velocity, reason] : seen) {
-    EXPECT_EQ(reason, "recovery: backing off");
-    EXPECT_LT(velocity, 0.0) << reason;
+  // It backs off all the way out of the door's narrow cells, and turns only out of them.
+  int backing_off = 0;
+  for (size_t k = 0; k < seen.size(); ++k) {
+    const int cell = costmap.geometry.worldToIndex(poses[k].translation());
+    if (costmap.penalty[static_cast<size_t>(cell)] >= options_.narrow_penalty) {
+      EXPECT_EQ(seen[k].second, "recovery: backing off") << "x " << poses[k].x;
+      EXPECT_LT(seen[k].first, 0.0) << seen[k].second;
+      ++backing_off;
+    }
   }
+  EXPECT_GT(backing_off, 10);
+  EXPECT_LT(poses.back().x, 4.8);
+}
+
+// The operator does not carry out a move it sees would touch: a recovery's straight move that
+// does not get the robot anywhere is given up, so a robot its operator holds in a door backs off,
+// then drives ahead, then turns (hospital runs: told to back off for 800 s, it never moved); in
+// the open, the first half's back-off gives way to driving ahead.
+TEST_F(NavigationTest, RecoveryGivesUpAStraightMoveTheRobotDoesNotMake) {
+  const auto reasons = [&](const Costmap& costmap, const Pose2D& pose) {
+    Navigation nav(options_);
+    NavigationGoal goal;
+    goal.position = {2.0, 1.5};
+    now_ = 0.0;
+    EXPECT_TRUE(nav.start(goal, costmap, pose, {}, now_).ok());
+    std::vector<std::string> changes;
+    for (const auto& [velocity, reason] : RecoveryCommands(&nav, pose, costmap))
+      if (changes.empty() || changes.back() != reason) changes.push_back(reason);
+    return changes;
+  };
+  const std::vector<std::string> door = reasons(
+      BuildCostmap(TwoRooms(0.05, 0.95, 1.5), CostmapOptions{}), Pose2D{5.15, 1.5, 0.0});
+  EXPECT_EQ(door, (std::vector<std::string>{"recovery: backing off", "recovery: driving ahead",
+                                            "recovery: turning towards the path"}));
+  const std::vector<std::string> open =
+      reasons(BuildCostmap(grid_, CostmapOptions{}), Pose2D{7.0, 1.5, 0.0});
+  EXPECT_EQ(open, (std::vector<std::string>{"recovery: backing off", "recovery: driving ahead",
+                                            "recovery: turning towards the path"}));
 }
 
 // Robots packed at the start leave in turn: a robot holds (zero motion, stop mode) while a
