@@ -154,7 +154,7 @@ class ExplorationLoop {
   ExplorationStep last_step_;  // without frontiers
   std::optional<Look> look_;   // the look in progress
   std::vector<Eigen::Vector2d> looked_from_;  // where the robot has looked (once per place)
-  StrategyWorkspace workspace_;  // wave buffers reused between decisions (no state)
+  StrategyWorkspace workspace_;  // wave buffers reused between decisions (and MinPos's lock hint)
 };
 
 // Calls visit(name, field) for every parameter of the options (names as in
