@@ -244,7 +244,7 @@ class EvaluatorNode:
 
     def on_collision(self, msg, robot):
         if msg.data:
-            self.guarded("collision", self.core.on_collision, robot)
+            self.guarded("collision", self.core.on_collision, robot, rospy.get_time())
 
     def on_mapper_status(self, msg, robot):
         self.guarded("mapper status", self.core.on_mapper_status, robot, msg.total_keyframes,

@@ -157,7 +157,7 @@ SUMMARY_FIELDS = (
     "outcome", "reason", "exploration_time_s", "duration_s", "start_time_s", "end_time_s",
     "time_to_coverage_s", "coverage_at_end", "coverage_per_robot_at_end", "reachable_area_m2",
     "explored_area_m2", "pose_graph_size", "pose_graph", "distance_m", "distance_total_m",
-    "collisions", "collisions_total", "waiting_time_s", "final_status", "radio", "map_accuracy",
+    "collisions", "collisions_total", "collision_events", "waiting_time_s", "final_status", "radio", "map_accuracy",
     "wall_time_s", "real_time_factor", "git_revision", "seed",
 )
 

@@ -196,6 +196,8 @@ class RunEvaluator:
         self._last_pose = [None] * n
         self.trajectories = [[] for _ in range(n)]
         self.collisions = [0] * n
+        # Each contact: robot, sim time and where (its last ground-truth position before it).
+        self.collision_events = []
         self.mapper_status = [None] * n
         self.links = {}
         self.samples_t = []
@@ -279,9 +281,17 @@ class RunEvaluator:
                 self.options.trajectory_min_step_m:
             traj.append((round(x, 3), round(y, 3), round(t, 2)))
 
-    def on_collision(self, robot):
+    def on_collision(self, robot, t=None):
+        """A contact of `robot` (the simulator reports each once) at sim time t."""
         self._check_robot(robot)
         self.collisions[robot] += 1
+        last = self._last_pose[robot]
+        self.collision_events.append({
+            "robot": robot,
+            "t_s": None if t is None else round(t, 2),
+            "x": None if last is None else round(last[0], 3),
+            "y": None if last is None else round(last[1], 3),
+        })
 
     def on_mapper_status(self, robot, total_keyframes, keyframes_per_robot, loop_closures=0,
                          optimizations=0):
@@ -458,6 +468,7 @@ class RunEvaluator:
             "distance_total_m": round(sum(self.distance_m), 3),
             "collisions": self.collisions,
             "collisions_total": sum(self.collisions),
+            "collision_events": self.collision_events,
             "waiting_time_s": [round(ts[WAITING], 3) for ts in self.time_in_status],
             "time_in_status_s": [{STATUS_NAMES[i]: round(v, 3) for i, v in enumerate(ts) if v > 0}
                                  for ts in self.time_in_status],

@@ -63,8 +63,9 @@ class RunEvaluatorTest(unittest.TestCase):
         ev.on_state(1, EXPLORING, 0.0)
         for i, (x, y) in enumerate([(0.5, 0.5), (0.8, 0.9), (0.8, 1.9)]):
             ev.on_pose(0, x, y, float(i))
-        ev.on_collision(1)
-        ev.on_collision(1)
+        ev.on_collision(1, 3.5)            # no pose of robot 1 yet: place unknown
+        ev.on_pose(1, 2.25, 1.5, 4.0)
+        ev.on_collision(1, 4.25)
         ev.on_state(0, FINISHED, 8.0)
         ev.on_state(1, FINISHED, 8.0)
         self.assertTrue(ev.check_end(8.0))
@@ -73,6 +74,9 @@ class RunEvaluatorTest(unittest.TestCase):
         self.assertEqual(r["time_in_status_s"][0], {"EXPLORING": 4.5, "WAITING": 3.5})
         self.assertAlmostEqual(r["distance_m"][0], 0.5 + 1.0)
         self.assertEqual(r["collisions"], [0, 2])
+        self.assertEqual(r["collision_events"],
+                         [{"robot": 1, "t_s": 3.5, "x": None, "y": None},
+                          {"robot": 1, "t_s": 4.25, "x": 2.25, "y": 1.5}])
 
     def test_failed_navigator_ends_run_as_failed(self):
         ev = self.ev
