@@ -67,6 +67,18 @@ def write_all(out_dir, meta=None):
     return written
 
 
+def contacts_note(result):
+    """The run's contacts, each with its robot, sim time and place, e.g. "contact: robot 1 at
+    237 s (10.80, 13.35)" ("" if none; runs from before collision_events only have counts)."""
+    events = result.get("collision_events") or []
+    if not events:
+        return ""
+    def place(e):
+        return "" if e.get("x") is None else " (%.2f, %.2f)" % (e["x"], e["y"])
+    return "contact%s: %s" % ("s" if len(events) > 1 else "", ", ".join(
+        "robot %d at %s s%s" % (e["robot"], summary.fmt(e.get("t_s")), place(e)) for e in events))
+
+
 def report_md(recs, figures, run_maps, meta, bad_lines):
     counts = {}
     for r in recs:
@@ -100,6 +112,7 @@ def report_md(recs, figures, run_maps, meta, bad_lines):
         notes = "" if r.get("status") == batch.FINISHED else (r.get("reason") or "")
         if r.get("status") == batch.CRASHED:
             notes += " (logs: `%s`)" % (r.get("files") or {}).get("logs", "")
+        notes = "; ".join(n for n in (notes, contacts_note(res)) if n)
         out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["id"], r["spec"]["seed"], r.get("status"),
             summary.fmt(res.get("exploration_time_s"), 1), res.get("pose_graph_size", "–"),

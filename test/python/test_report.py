@@ -15,7 +15,7 @@ import helpers
 from coop_eval import batch, report, summary
 
 
-def fake_run(out_dir, spec, status, time_s, graph, coverage=1.0):
+def fake_run(out_dir, spec, status, time_s, graph, coverage=1.0, collision_events=()):
     """A record as runner.run_one writes it, with its JSON and map files."""
     os.makedirs(os.path.join(out_dir, "runs"), exist_ok=True)
     gt = helpers.room(20, 10)
@@ -29,7 +29,8 @@ def fake_run(out_dir, spec, status, time_s, graph, coverage=1.0):
               "time_to_coverage_s": {"0.90": 0.5 * (time_s or 0), "0.99": 0.9 * (time_s or 0)},
               "samples": {"t_s": t, "coverage": list(np.linspace(0, coverage, 11))},
               "trajectories": [[[0.5, 0.5, 0], [1.5, 0.5, 1]]], "distance_total_m": 3.0,
-              "collisions_total": 0, "waiting_time_s": [0.0], "real_time_factor": 12.0}
+              "collisions_total": len(collision_events), "collision_events": list(collision_events),
+              "waiting_time_s": [0.0], "real_time_factor": 12.0}
     js = os.path.join("runs", spec.id + ".json")
     with open(os.path.join(out_dir, js), "w") as f:
         json.dump(result, f)
@@ -48,8 +49,10 @@ class ReportTest(unittest.TestCase):
         times = {"nearest_frontier": (100.0, 140.0), "minpos": (90.0, None)}
         for spec in s:
             t = times[spec.strategy][spec.index]
+            contacts = [{"robot": 3, "t_s": 41.26, "x": 10.8, "y": 13.351},
+                        {"robot": 0, "t_s": 80.0, "x": None, "y": None}] if t == 140.0 else []
             fake_run(self.out, spec, "finished" if t else "timeout", t,
-                     1000 + 100 * spec.index, coverage=1.0 if t else 0.8)
+                     1000 + 100 * spec.index, coverage=1.0 if t else 0.8, collision_events=contacts)
 
     def tearDown(self):
         self.dir.cleanup()
@@ -115,6 +118,11 @@ class ReportTest(unittest.TestCase):
         self.assertIn("![hospital](figures/hospital.png)", text)
         self.assertIn("[table.csv](table.csv)", text)
         self.assertIn("maps/hospital-nearest_frontier-r5-000.png", text)
+        # Each contact of a run in its row: robot, time and place (where known).
+        row = [line for line in text.splitlines() if line.startswith("| hospital-nearest_frontier-r5-001 ")]
+        self.assertEqual(len(row), 1)
+        self.assertIn("contacts: robot 3 at 41 s (10.80, 13.35), robot 0 at 80 s |", row[0])
+        self.assertNotIn("contact", text.split("## Runs")[1].split("r5-001")[0])
 
 
 if __name__ == "__main__":
