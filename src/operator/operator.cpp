@@ -343,10 +343,14 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     for (int k = 1; k <= steps; ++k) add(Eigen::Vector2d(velocity * (horizon_s * k / steps)));
   };
   bool oncoming = false;  // something moves towards the robot from ahead, within the table's reach
+  const auto ahead_within_reach = [&](const Eigen::Vector2d& position) {
+    const Eigen::Vector2d q = to_robot * position;
+    return q.x() > 0.0 && q.norm() < table_->reach_m();
+  };
   const auto approaches_from_ahead = [&](const Eigen::Vector2d& position, const Eigen::Vector2d& velocity) {
     const Eigen::Vector2d q = to_robot * position;
     const Eigen::Vector2d v = to_robot * (position + velocity) - q;  // rotated only
-    return q.x() > 0.0 && q.norm() < table_->reach_m() && -v.dot(q.normalized()) >= options_.moving_obstacle_min_speed_mps;
+    return ahead_within_reach(position) && -v.dot(q.normalized()) >= options_.moving_obstacle_min_speed_mps;
   };
   // A teammate on the move blocks where it goes, with its outline (the state tells its velocity
   // before the laser's tracker has one), one copy every two cells of travel.
@@ -361,6 +365,10 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     });
   }
   for (const MovingObstacle& obstacle : tracker_.obstacles()) {
+    // A moving obstacle ahead whose track is too young for a velocity counts as oncoming: the
+    // first dodge of two robots meeting head-on falls in that time, and with the weak rule one
+    // of them dodged to its left, into the other (operator_head_on: 2 contacts in 10 runs).
+    if (!obstacle.has_velocity) oncoming |= ahead_within_reach(obstacle.centroid);
     const double speed = obstacle.velocity.norm();
     if (!obstacle.has_velocity || speed < options_.moving_obstacle_min_speed_mps) continue;
     oncoming |= approaches_from_ahead(obstacle.centroid, obstacle.velocity);
