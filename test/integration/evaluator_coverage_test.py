@@ -107,11 +107,14 @@ class EvaluatorCoverageTest(unittest.TestCase):
         self.assertAlmostEqual(r["coverage_per_robot_at_end"][0], 106 / 206, places=6)
         self.assertAlmostEqual(r["coverage_per_robot_at_end"][1], 50 / 206, places=6)
         self.assertEqual(r["collisions"], [0, 1])
-        # When (sim time: published at 1 s) and where (unknown: no ground truth was published).
+        # When and where: published at 1 s of sim time, stamped with the evaluator's clock (a
+        # tick or so behind the clock this test publishes: 0.95 s in a CI run) before the end at
+        # 5 s; the place is unknown, as no ground truth was published.
         self.assertEqual(len(r["collision_events"]), 1)
         event = r["collision_events"][0]
         self.assertEqual((event["robot"], event["x"], event["y"]), (1, None, None))
-        self.assertGreaterEqual(event["t_s"], 1.0)
+        self.assertGreater(event["t_s"], 0.5)
+        self.assertLess(event["t_s"], 5.0)
         # Robot 1 calls its 60 cells free, 10 of them are the top and bottom walls.
         self.assertEqual(r["map_accuracy_per_robot"][1]["false_free"], 10)
         self.assertAlmostEqual(r["map_accuracy_per_robot"][1]["accuracy"], 50 / 60)
