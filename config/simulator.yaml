@@ -9,8 +9,9 @@ step_s: 0.01
 # on sim time fires at most once per message: 0.05 suits the nodes' fastest timers (20 Hz:
 # the mappers' map -> odom; the gateway's radio deliveries then come on 0.05 s ticks); 0.01
 # wakes the nodes five times as often (demo runs: about 7 % more CPU per sim second, within the
-# runs' spread).
-clock_period_s: 0.01
+# runs' spread). The node's default and the README's table have the same value
+# (test/python/test_parameter_docs.py).
+clock_period_s: 0.05
 # Rate of odom, tf odom->base_link and base_pose_ground_truth [Hz] (rounded to whole steps).
 odom_rate_hz: 20.0
 # Largest motion of a footprint corner per collision check, in cells (< 1: no tunnelling).

@@ -36,7 +36,7 @@
   <!-- The robots' nodes as nodelets of one team_manager process (in-process messages, /clock and
        /tf once): several times faster than 4 processes per robot. false: one process per node. -->
   <arg name="single_process" default="true"/>
-  <!-- team_manager's thread pool; 0 = one per core. -->
+  <!-- team_manager's thread pool; 0 = two per core. -->
   <arg name="worker_threads" default="0"/>
   <arg name="with_simulator" default="true"/>
   <arg name="with_operator" default="true"/>

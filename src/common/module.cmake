@@ -1,12 +1,13 @@
 # common: grids, poses, the wavefront primitive, seeded random streams (ROS-free); the node runner
 # (include/coop_explore/common/ros/) and the team_manager process.
 coop_add_library(coop_common
-  SOURCES src/common/pose2d.cpp src/common/random.cpp src/common/wavefront.cpp
+  SOURCES src/common/beam_directions.cpp src/common/pose2d.cpp src/common/random.cpp
+    src/common/wavefront.cpp
   LIBS Eigen3::Eigen)
 
 coop_add_unit_test(test_common
   SOURCES test/unit/common/wavefront_test.cpp test/unit/common/wavefront_reference_test.cpp
-    test/unit/common/pose2d_test.cpp
+    test/unit/common/pose2d_test.cpp test/unit/common/beam_directions_test.cpp
   LIBS coop_common)
 
 coop_add_bench(wavefront SOURCES test/bench/wavefront_bench.cpp LIBS coop_common)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "coop_explore/common/beam_directions.h"
+
 namespace coop_explore {
 namespace mapper {
 
@@ -83,14 +85,15 @@ void GridBuilder::Render(const Scan& scan, const Pose2D& sensor_offset, const Po
   beams.reserve(scan.ranges.size());
   const Eigen::Vector2i origin = cell_of(sensor.translation());
   Eigen::Vector2i lo = origin, hi = origin;
+  const auto directions =
+      BeamDirections(scan.layout.angle_min_rad, scan.layout.angle_increment_rad, scan.ranges.size());
+  const Eigen::Matrix2d rotation = RotationMatrix(sensor.theta);
   for (size_t k = 0; k < scan.ranges.size(); ++k) {
     const float r = scan.ranges[k];
     if (std::isnan(r)) continue;
     const bool returned = std::isfinite(r) && r <= free_range;
     const double length = returned ? r : free_range;
-    const double a = sensor.theta + scan.layout.angle_min_rad + k * scan.layout.angle_increment_rad;
-    const Eigen::Vector2i end =
-        cell_of(sensor.translation() + length * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    const Eigen::Vector2i end = cell_of(sensor.translation() + length * (rotation * (*directions)[k]));
     beams.push_back({end, returned && !(masked && not_obstacle[k]), !returned});
     lo = lo.cwiseMin(end);
     hi = hi.cwiseMax(end);
@@ -128,8 +131,11 @@ void GridBuilder::Render(const Scan& scan, const Pose2D& sensor_offset, const Po
     stamp_[i] = pass_;
     count(hits_[i]);
   }
-  // Free cells: Bresenham from the sensor cell to the end cell, end excluded.
-  for (const Beam& b : beams) {
+  // Free cells: Bresenham from the sensor cell to the end cell, end excluded. A beam ending in
+  // the previous beam's end cell (neighbours, 4 to 11 of them at 1 to 3 m) walks the same cells.
+  for (size_t k = 0; k < beams.size(); ++k) {
+    const Beam& b = beams[k];
+    if (k > 0 && b.end == beams[k - 1].end && b.end_free == beams[k - 1].end_free) continue;
     int x = origin.x(), y = origin.y();
     const int dx = std::abs(b.end.x() - x), dy = -std::abs(b.end.y() - y);
     const int sx = x < b.end.x() ? 1 : -1, sy = y < b.end.y() ? 1 : -1;

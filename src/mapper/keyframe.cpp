@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "coop_explore/common/beam_directions.h"
+
 #include "coop_explore/mapper/keyframe_policy.h"
 
 namespace coop_explore {
@@ -62,11 +64,12 @@ std::vector<Eigen::Vector2d> ScanPoints(const Scan& scan, const Pose2D& sensor_o
   std::vector<Eigen::Vector2d> points;
   points.reserve(scan.ranges.size());
   const double spacing2 = min_spacing_m * min_spacing_m;
+  const auto directions =
+      BeamDirections(scan.layout.angle_min_rad, scan.layout.angle_increment_rad, scan.ranges.size());
   for (size_t k = 0; k < scan.ranges.size(); ++k) {
     const double r = scan.ranges[k];
     if (!std::isfinite(r) || r > max_range_m) continue;
-    const double a = scan.layout.angle_min_rad + static_cast<double>(k) * scan.layout.angle_increment_rad;
-    const Eigen::Vector2d p = sensor_offset * Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+    const Eigen::Vector2d p = sensor_offset * Eigen::Vector2d(r * (*directions)[k]);
     if (!points.empty() && spacing2 > 0.0 && (p - points.back()).squaredNorm() < spacing2) continue;
     points.push_back(p);
   }

@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "coop_explore/common/beam_directions.h"
+
 namespace coop_explore {
 namespace op {
 namespace {
@@ -92,6 +94,10 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
   ForgetLatestHits();
   if (options_.moving_hold_scans > 0) previous_ = cells_;
   ++scans_;
+  const auto directions = BeamDirections(scan.angle_min_rad, scan.angle_increment_rad, scan.ranges.size());
+  const Eigen::Matrix2d rotation = RotationMatrix(sensor_pose.theta);
+  cv::Point last_from(-1, -1), last_end(-1, -1);
+  bool last_mark = false;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     const bool no_return = r >= scan.range_max_m;  // includes +inf
@@ -105,14 +111,21 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
     } else {
       ++result.hits;
     }
-    const double angle = sensor_pose.theta + scan.angle_min_rad + i * scan.angle_increment_rad;
     const double length = no_return ? scan.range_max_m : r;
-    const Eigen::Vector2d end =
-        sensor_pose.translation() + length * Eigen::Vector2d(std::cos(angle), std::sin(angle));
-    const cv::Point end_cell = ToCvCell(g, end);
+    const Eigen::Vector2d end = sensor_pose.translation() + length * (rotation * (*directions)[i]);
+    cv::Point end_cell = ToCvCell(g, end);
     const bool mark = !no_return && g.contains(end_cell.x, end_cell.y);
+    // The iterator walks the line clipped to the window: clipped here, a beam whose clipped
+    // line is the previous beam's (neighbouring beams ending in one cell, 4 to 11 of them at
+    // 1 to 3 m) frees the same cells again and is skipped.
+    cv::Point from = origin_cell;
+    if (!cv::clipLine(image.size(), from, end_cell)) continue;
+    if (from == last_from && end_cell == last_end && mark == last_mark) continue;
+    last_from = from;
+    last_end = end_cell;
+    last_mark = mark;
     if (mark) hit_cells_.push_back(g.index(end_cell.x, end_cell.y));
-    cv::LineIterator it(image, origin_cell, end_cell, 8);
+    cv::LineIterator it(image, from, end_cell, 8);
     for (int k = 0; k < it.count; ++k, ++it) {
       const cv::Point p = it.pos();
       if (mark && p == end_cell) break;

@@ -6,10 +6,11 @@
 // process instead of once per node: the simulated team runs several times faster than as 20
 // processes. A nodelet that refuses to start (bad parameters) ends the process with exit code 1.
 // The loader's ROS API (~load_nodelet, ~unload_nodelet, ~list) is up, so more nodelets can join,
-// and ~num_worker_threads (default: one per core) sets the thread pool.
+// and ~num_worker_threads sets the thread pool (0, the default: two per core).
 #include <algorithm>
 #include <cctype>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nodelet/loader.h>
@@ -48,6 +49,19 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  // Two threads per core, not nodelet's one: in lockstep the clock waits for the slowest node,
+  // and with one thread per core a long callback (a scan match, a strategy decision) holds a
+  // thread while the operators' short ones queue behind it. Hospital demo, 2 cores, two runs
+  // each: 4 threads 8.8x and 10.1x real time (13-14 % of the cores idle), 2 threads 7.8x and
+  // 8.1x (17-18 % idle).
+  int threads = 0;
+  pnh.param("num_worker_threads", threads, 0);
+  if (threads < 0) {
+    ROS_FATAL("team_manager: ~num_worker_threads must be >= 0 (0 = two per core)");
+    return 1;
+  }
+  if (threads == 0)
+    pnh.setParam("num_worker_threads", 2 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   nodelet::Loader loader(pnh);
   for (int id = first_robot; id < first_robot + robots; ++id)
     for (const std::string& node : nodes) {

@@ -5,6 +5,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "test_helpers.h"
 
@@ -112,6 +113,62 @@ TEST_F(LocalMapTest, RotatedSensorPose) {
   EXPECT_EQ(At(0.0, 1.52), LocalMap::kOccupiedCell);
   EXPECT_EQ(At(0.0, 0.7), LocalMap::kFreeCell);
   EXPECT_EQ(At(1.0, -0.5), LocalMap::kUnknownCell);  // behind the sensor
+}
+
+// The reference: every valid beam walks its own line from the sensor's cell (the iterator clips
+// it to the window), freeing each cell before its end cell; returns inside the window are
+// marked afterwards. Insert skips beams whose clipped line repeats the previous beam's.
+std::vector<uint8_t> ReferenceInsert(const LaserScan2D& scan, const Pose2D& sensor, const GridGeometry& g) {
+  std::vector<uint8_t> cells(static_cast<size_t>(g.size()), LocalMap::kUnknownCell);
+  cv::Mat image(g.height, g.width, CV_8UC1, cells.data());
+  const auto cell_of = [&](const Eigen::Vector2d& p) {
+    return cv::Point(static_cast<int>(std::floor((p.x() - g.origin.x()) / g.resolution_m)),
+                     static_cast<int>(std::floor((p.y() - g.origin.y()) / g.resolution_m)));
+  };
+  const cv::Point origin = cell_of(sensor.translation());
+  std::vector<cv::Point> hits;
+  for (size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    const bool no_return = r >= scan.range_max_m;
+    const double a = sensor.theta + scan.angle_min_rad + i * scan.angle_increment_rad;
+    const double length = no_return ? scan.range_max_m : r;
+    const cv::Point end = cell_of(sensor.translation() + length * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    const bool mark = !no_return && g.contains(end.x, end.y);
+    if (mark) hits.push_back(end);
+    cv::LineIterator it(image, origin, end, 8);
+    for (int k = 0; k < it.count; ++k, ++it) {
+      if (mark && it.pos() == end) break;
+      **it = LocalMap::kFreeCell;
+    }
+  }
+  for (const cv::Point& h : hits) image.at<uint8_t>(h.y, h.x) = LocalMap::kOccupiedCell;
+  return cells;
+}
+
+TEST_F(LocalMapTest, InsertFreesAndMarksWhatEveryBeamAloneWould) {
+  // Random rooms of walls at 0.3 to 8 m, 721 beams (neighbours often end in one cell), some
+  // beams without a return: the map after one scan is the reference's, cell by cell.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coordinate(-8.0, 8.0), unit(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    LocalMap map(options_);
+    const Pose2D sensor{0.3 * unit(rng) - 0.15, 0.3 * unit(rng) - 0.15, 2.0 * M_PI * unit(rng) - M_PI};
+    std::vector<Segment> walls;
+    for (int w = 0; w < 12; ++w) {
+      const Eigen::Vector2d a(coordinate(rng), coordinate(rng));
+      const Eigen::Vector2d dir = Eigen::Vector2d(unit(rng) - 0.5, unit(rng) - 0.5).normalized();
+      walls.push_back({a, a + (0.5 + 4.0 * unit(rng)) * dir});
+    }
+    walls.push_back({{0.3 + 0.5 * unit(rng), -0.4}, {0.5 + 0.5 * unit(rng), 0.4}});  // one close wall
+    const LaserScan2D scan = ScanWalls(sensor, walls, 721, M_PI, trial % 2 == 0 ? 30.0 : 5.0);
+    map.Insert(scan, sensor);
+    const std::vector<uint8_t> expected = ReferenceInsert(scan, sensor, map.geometry());
+    int differing = 0;
+    for (int cy = 0; cy < map.geometry().height; ++cy)
+      for (int cx = 0; cx < map.geometry().width; ++cx)
+        if (map.cell(cx, cy) != expected[static_cast<size_t>(map.geometry().index(cx, cy))]) ++differing;
+    EXPECT_EQ(differing, 0) << "trial " << trial;
+  }
 }
 
 TEST(LocalMapOptionsTest, ValidateListsEveryProblem) {
