@@ -64,6 +64,7 @@ progress_distance_m: 0.05             # progress means moving this far ...
 progress_angle_rad: 0.15              # ... or turning this much
 escape_time_s: 2.5                    # duration of the escape manoeuvre (backing off, else the freest nearly straight arc ahead)
 escape_over_seen_ground_only: true    # the escape backs off only over ground the laser has seen
+reverse_over_seen_ground_only: false  # every reverse arc (the navigator's requests too) keeps off ground the laser has not seen
 
 # Node.
 cmd_timeout_s: 0.5                    # no `cmd` for this long: stop

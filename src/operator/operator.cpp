@@ -401,7 +401,8 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   // looks ahead only; the start corner's wall is unseen).
   unseen_points_.clear();
   unseen_touching_.clear();
-  if (escaping && options_.escape_over_seen_ground_only) LimitReversingToSeenGround(robot_pose, to_robot, reach);
+  if ((escaping && options_.escape_over_seen_ground_only) || options_.reverse_over_seen_ground_only)
+    LimitReversingToSeenGround(robot_pose, to_robot, reach);
   table_->FreeTimes(points_, &free_time_s_);
   select_table_->FreeTimes(far_points_, &select_free_s_);
   table_->FreeTimes(band_points_, &band_free_s_);

@@ -79,6 +79,7 @@ const std::vector<Field>& Fields() {
       COOP_BOOL("publish_markers", node.publish_markers),
       COOP_BOOL("use_team_states", node.use_team_states),
       COOP_BOOL("escape_over_seen_ground_only", core.escape_over_seen_ground_only),
+      COOP_BOOL("reverse_over_seen_ground_only", core.reverse_over_seen_ground_only),
   };
   return fields;
 }

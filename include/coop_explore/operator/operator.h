@@ -57,6 +57,8 @@ struct OperatorOptions {
   double escape_time_s = 2.5;                  // length of the escape manoeuvre
   bool escape_over_seen_ground_only = true;    // the escape backs off only over ground the laser
                                                // has seen (off: packed start clusters lock up)
+  bool reverse_over_seen_ground_only = false;  // every reverse arc, not only the escape's, keeps
+                                               // off ground the laser has not seen
 
   // Every problem of the values, including those of the nested options (empty when valid).
   std::vector<std::string> Validate() const;

@@ -3,6 +3,7 @@
 #include <functional>
 #include <numeric>
 
+#include "coop_explore/navigator/strategies/builtin_strategies.h"
 #include "coop_explore/navigator/strategies/strategy.h"
 
 namespace coop_explore {
@@ -305,14 +306,9 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
     if (needs.until_decided) {
       // Some frontier with no member closer than this robot?
       bool rank_zero = in.rank_zero_frontier >= 0;
-      for (size_t f = 0; f < in.frontiers.size() && !rank_zero; ++f) {
-        const Frontier& frontier = in.frontiers[f];
-        bool closer = false;
-        for (size_t i = 0; i < team.size() && !closer; ++i)
-          for (size_t k = 0; k < frontier.cells.size() && !closer; ++k)
-            closer = CloserThanThisRobot(in.team_cost[i][static_cast<size_t>(frontier.first) + k],
-                                         team[i].robot_id, frontier.travel_cost, robot_id);
-        rank_zero = !closer;
+      if (!rank_zero) {
+        const std::vector<int> ranks = MinPosRanks(in);
+        rank_zero = std::find(ranks.begin(), ranks.end(), 0) != ranks.end();
       }
       ws.team_was_closer_everywhere = !rank_zero;
     }

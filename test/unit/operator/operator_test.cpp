@@ -229,6 +229,31 @@ TEST_F(OperatorTest, TheEscapeDoesNotBackOntoUnseenGround) {
   EXPECT_LT(min_requested, -0.1);
 }
 
+// reverse_over_seen_ground_only: the navigator's backward requests keep off unseen ground too
+// (a door jamb behind a robot that turned there), while ground it drove over stays open.
+TEST_F(OperatorTest, WithReverseOverSeenGroundOnlyNoRequestBacksOntoUnseenGround) {
+  const std::vector<Segment> corridor = {{{-3.0, 0.60}, {4.0, 0.60}}, {{-3.0, -0.60}, {4.0, -0.60}}};
+  options_.reverse_over_seen_ground_only = true;
+  op_ = std::make_unique<Operator>(options_, tables_);
+  double min_linear = 0.0;
+  for (const auto& d : Drive({-1.0, 0.0, false}, 30, &corridor)) min_linear = std::min(min_linear, d.command.linear_mps);
+  EXPECT_GE(min_linear, 0.0);  // nothing behind it was ever seen
+  EXPECT_GT(base_.pose.x, -0.02);
+  // Driven 1.3 m ahead, the ground behind is ground it saw: backing off over it is allowed.
+  for (int i = 0; i < 150 && base_.pose.x < 1.3; ++i) Drive({1.0, 0.0, false}, 1, &corridor);
+  ASSERT_GE(base_.pose.x, 1.3);
+  const double before = base_.pose.x;
+  for (const auto& d : Drive({-1.0, 0.0, false}, 30, &corridor)) min_linear = std::min(min_linear, d.command.linear_mps);
+  EXPECT_LT(min_linear, -0.1);
+  EXPECT_LT(base_.pose.x, before - 0.2);
+  // Off (the default), the backward request is followed at once.
+  SetUp();
+  base_ = Base{};
+  min_linear = 0.0;
+  for (const auto& d : Drive({-1.0, 0.0, false}, 30, &corridor)) min_linear = std::min(min_linear, d.command.linear_mps);
+  EXPECT_LT(min_linear, -0.1);
+}
+
 TEST_F(OperatorTest, StuckClearsWhenTheRequestStops) {
   const std::vector<Segment> box = {{{0.5, -1.0}, {0.5, 1.0}}};
   bool stuck = false;
