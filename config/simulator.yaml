@@ -6,12 +6,11 @@
 step_s: 0.01
 # /clock is published every this much sim time [s] (whole steps, at most 0.1) and whenever the
 # simulator pauses or waits for the nodes. Every node wakes for each /clock message, and a timer
-# on sim time fires at most once per message: 0.05 suits the nodes' fastest timers (20 Hz:
-# the mappers' map -> odom; the gateway's radio deliveries then come on 0.05 s ticks); 0.01
-# wakes the nodes five times as often (demo runs: about 7 % more CPU per sim second, within the
-# runs' spread). The node's default and the README's table have the same value
-# (test/python/test_parameter_docs.py).
-clock_period_s: 0.05
+# on sim time fires only when a message passes its time: the period adds up to itself to every
+# reaction of the nodes, which a robot on hardware does not have (operator_head_on.test: contacts
+# in 4 of 40 runs at 0.05, 2 of 39 at 0.01). Its CPU cost is within the demo runs' spread.
+# The node's default and the README's table have the same value (test/python/test_parameter_docs.py).
+clock_period_s: 0.01
 # Rate of odom, tf odom->base_link and base_pose_ground_truth [Hz] (rounded to whole steps).
 odom_rate_hz: 20.0
 # Largest motion of a footprint corner per collision check, in cells (< 1: no tunnelling).

@@ -80,9 +80,11 @@ struct NodeOptions {
   int lockstep_participants = 0;
   double lockstep_join_timeout_s = 120.0;
   // /clock is published every this much sim time (whole steps), and whenever the loop waits.
-  // 0.05: the fastest timers of the nodes run at 20 Hz; 0.01 woke every node five times as
-  // often for nothing (demo runs: about 7 % more CPU per sim second, within their spread).
-  double clock_period_s = 0.05;
+  // 0.01: a node's timer fires only when a /clock message passes its time, so the period adds
+  // up to itself to every reaction of the nodes, which a robot on hardware does not have
+  // (operator_head_on: contacts in 4 of 40 runs at 0.05, 2 in 39 at 0.01). The CPU it costs
+  // is within the runs' spread (demo runs, config/simulator.yaml).
+  double clock_period_s = 0.01;
   SimulatorOptions sim;
 
   std::vector<std::string> Validate() const {
