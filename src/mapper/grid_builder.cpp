@@ -87,7 +87,7 @@ void GridBuilder::Render(const Scan& scan, const Pose2D& sensor_offset, const Po
   Eigen::Vector2i lo = origin, hi = origin;
   const auto directions =
       BeamDirections(scan.layout.angle_min_rad, scan.layout.angle_increment_rad, scan.ranges.size());
-  const Eigen::Matrix2d rotation = RotationMatrix(sensor.theta);
+  const Eigen::Matrix2d rotation = sensor.rotation();
   for (size_t k = 0; k < scan.ranges.size(); ++k) {
     const float r = scan.ranges[k];
     if (std::isnan(r)) continue;

@@ -66,10 +66,11 @@ std::vector<Eigen::Vector2d> ScanPoints(const Scan& scan, const Pose2D& sensor_o
   const double spacing2 = min_spacing_m * min_spacing_m;
   const auto directions =
       BeamDirections(scan.layout.angle_min_rad, scan.layout.angle_increment_rad, scan.ranges.size());
+  const Eigen::Matrix2d rotation = sensor_offset.rotation();
   for (size_t k = 0; k < scan.ranges.size(); ++k) {
     const double r = scan.ranges[k];
     if (!std::isfinite(r) || r > max_range_m) continue;
-    const Eigen::Vector2d p = sensor_offset * Eigen::Vector2d(r * (*directions)[k]);
+    const Eigen::Vector2d p = sensor_offset.translation() + r * (rotation * (*directions)[k]);
     if (!points.empty() && spacing2 > 0.0 && (p - points.back()).squaredNorm() < spacing2) continue;
     points.push_back(p);
   }

@@ -95,7 +95,7 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
   if (options_.moving_hold_scans > 0) previous_ = cells_;
   ++scans_;
   const auto directions = BeamDirections(scan.angle_min_rad, scan.angle_increment_rad, scan.ranges.size());
-  const Eigen::Matrix2d rotation = RotationMatrix(sensor_pose.theta);
+  const Eigen::Matrix2d rotation = sensor_pose.rotation();
   cv::Point last_from(-1, -1), last_end(-1, -1);
   bool last_mark = false;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {

@@ -1,7 +1,6 @@
 #ifndef COOP_EXPLORE_COMMON_BEAM_DIRECTIONS_H_
 #define COOP_EXPLORE_COMMON_BEAM_DIRECTIONS_H_
 
-#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -13,20 +12,12 @@ namespace coop_explore {
 // The unit direction of every beam of a planar scan in the sensor's frame: (cos a_k, sin a_k)
 // for a_k = angle_min_rad + k * angle_increment_rad, k < count. The table of the last layout
 // asked for on the calling thread is kept: the scans of a run share one layout, and a beam's
-// direction in another frame is then a rotation of its entry (four products) instead of a sine
-// and a cosine per beam and scan (2 % of a simulated team's CPU went to those).
+// direction in another frame is then a rotation of its entry (Pose2D::rotation(), four
+// products) instead of a sine and a cosine per beam and scan (2 % of a simulated team's CPU
+// went to those).
 std::shared_ptr<const std::vector<Eigen::Vector2d>> BeamDirections(double angle_min_rad,
                                                                    double angle_increment_rad,
                                                                    size_t count);
-
-// The rotation by `theta_rad` as a matrix (its sine and cosine computed once), to turn the
-// directions above into another frame.
-inline Eigen::Matrix2d RotationMatrix(double theta_rad) {
-  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
-  Eigen::Matrix2d r;
-  r << c, -s, s, c;
-  return r;
-}
 
 }  // namespace coop_explore
 

@@ -24,6 +24,14 @@ struct Pose2D {
   double theta = 0.0;
 
   Eigen::Vector2d translation() const { return {x, y}; }
+  // The heading as a rotation matrix, its sine and cosine computed once: for many points or
+  // directions (a scan's beams) turned into the parent frame.
+  Eigen::Matrix2d rotation() const {
+    const double c = std::cos(theta), s = std::sin(theta);
+    Eigen::Matrix2d r;
+    r << c, -s, s, c;
+    return r;
+  }
 
   // this * other: `other` expressed in this pose's frame, returned in the parent frame.
   Pose2D operator*(const Pose2D& other) const {

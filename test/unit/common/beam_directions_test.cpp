@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "coop_explore/common/pose2d.h"
+
 namespace coop_explore {
 namespace {
 
@@ -34,7 +36,7 @@ TEST(BeamDirections, KeepsOneTableForOneLayoutAndMakesANewOneForAnother) {
 TEST(BeamDirections, RotatedIntoAnotherFrameMatchTheAnglesSum) {
   const auto directions = BeamDirections(-M_PI / 2, M_PI / 180, 181);
   const double theta = 2.3;
-  const Eigen::Matrix2d rotation = RotationMatrix(theta);
+  const Eigen::Matrix2d rotation = Pose2D{0.0, 0.0, theta}.rotation();
   for (size_t k = 0; k < directions->size(); k += 30) {
     const double a = theta - M_PI / 2 + k * M_PI / 180;
     const Eigen::Vector2d d = rotation * (*directions)[k];
