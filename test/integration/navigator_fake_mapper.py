@@ -18,11 +18,13 @@ millimetres over the horizon.
 Nothing here waits in sim time (an earlier version waited for the odometry tf with a timeout in
 sim time, which in lockstep stalled the clock until the simulator gave up waiting for this node).
 In lockstep (/sim/lockstep) it reports its progress on /sim/progress like the robot nodes, so the
-clock waits for the localization (include/coop_explore/common/ros/sim_progress.h).
+clock waits for the localization (include/coop_explore/common/ros/sim_progress.h); it joins at its
+start, so a test counts it in lockstep_participants.
 Params: ~robots (int), ~starts ("x y yaw; ..." as the simulator's; empty: /sim/starts)."""
 
 import math
 import threading
+import time
 
 import rospy
 import tf2_ros
@@ -76,6 +78,13 @@ class Localizer:
         self.broadcaster = tf2_ros.TransformBroadcaster()
         self.lockstep = lockstep
         self.progress_pub = rospy.Publisher("/sim/progress", SimProgress, queue_size=10, latch=True)
+        if lockstep:
+            # Joins the lockstep now (done until the clock's start), so that a test's
+            # lockstep_participants can count this node and the clock waits for it: joining with
+            # its first localization, this (Python) node joined at 10 s of sim time on a loaded
+            # machine, and until then the navigators' poses were over 1 s old (navigator_door: a
+            # goal refused with "the robot pose is not available").
+            self.progress_pub.publish(SimProgress(node=rospy.get_name(), until=rospy.Time.now()))
         self.truth = [dict() for _ in range(robots)]  # stamp (ns) -> pose
         self.odom = [dict() for _ in range(robots)]
         self.localized = [None] * robots
@@ -116,7 +125,7 @@ def main():
     while not starts_text and not rospy.is_shutdown():
         starts_text = rospy.get_param("/sim/starts", "")
         if not starts_text:
-            rospy.sleep(0.1)
+            time.sleep(0.1)  # wall time: in lockstep the clock holds until this node joined
     starts = parse_starts(starts_text)
     if len(starts) < robots:
         rospy.logfatal("navigator_fake_mapper: %d start poses for %d robots", len(starts), robots)
