@@ -32,6 +32,7 @@ selection_margin_m: 0.03              # extra clearance needed to switch to anot
 moving_obstacle_margin_m: 0.25        # extra clearance to moving cells (other robots, people; not on a teammate its state shows standing still)
 moving_obstacle_prediction_s: 1.0     # moving obstacles block where they go: cells extrapolated this far
 moving_obstacle_min_speed_mps: 0.1    # slower velocity estimates are not extrapolated
+moving_obstacle_assumed_speed_mps: 0.75  # a moving obstacle ahead without a velocity yet: extrapolated coming straight at the robot this fast
 moving_cluster_distance_m: 0.15       # consecutive scan hits this close form one surface ...
 moving_min_fraction: 0.3              # ... a moving obstacle when this share of its cells is flagged moving
 moving_gate_distance_m: 0.4           # a cluster continues the track whose extrapolated centroid is this close
@@ -55,7 +56,7 @@ min_slow_fraction: 0.05               # ... proportionally, down to this fractio
 weight_closeness: 1.0                 # score: squared distance to the requested (velocity, turn)
 weight_safety: 0.3                    # score: unused fraction of the lookahead, times the scale
 weight_continuity: 0.05               # score: direction change from the last command (/ pi)
-weight_keep_right: 0.1                # score: turning further left than asked (head-on: both pass right) ...
+weight_keep_right: 0.5                # score: turning further left than asked (head-on: both pass right) ...
 weight_keep_right_oncoming: 1.0       # ... this weight while a moving obstacle comes towards the robot from ahead
 
 # Stuck detection and escape.

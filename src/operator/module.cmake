@@ -20,6 +20,13 @@ coop_add_unit_test(test_operator
 
 coop_add_bench(operator SOURCES test/bench/operator_bench.cpp LIBS coop_operator)
 
+# The operators in the simulator core (no ROS): operator_head_on.test's encounter, 30 seeded trials.
+if(TARGET coop_sim)
+  coop_add_unit_test(test_operator_in_simulator
+    SOURCES test/unit/operator/head_on_in_simulator_test.cpp
+    LIBS coop_operator coop_sim)
+endif()
+
 if(TARGET simulator)
   coop_add_rostest(test/integration/operator_wall.test DEPENDENCIES operator simulator)
   # The simulator's lockstep with a real operator and the wanderer.

@@ -55,6 +55,7 @@ std::vector<std::string> OperatorOptions::Validate() const {
   RequireRange(weight_keep_right_oncoming, 0.0, 1e6, "weight_keep_right_oncoming", &problems);
   RequireRange(moving_obstacle_margin_m, 0.0, 1.0, "moving_obstacle_margin_m", &problems);
   RequireRange(moving_obstacle_prediction_s, 0.0, 5.0, "moving_obstacle_prediction_s", &problems);
+  RequireRange(moving_obstacle_assumed_speed_mps, 0.0, 5.0, "moving_obstacle_assumed_speed_mps", &problems);
   RequireRange(moving_obstacle_min_speed_mps, 0.0, 5.0, "moving_obstacle_min_speed_mps", &problems);
   RequireRange(teammate_margin_m, 0.0, 1.0, "teammate_margin_m", &problems);
   RequireRange(stuck_time_s, 0.1, 1e4, "stuck_time_s", &problems);
@@ -368,12 +369,23 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
     // A moving obstacle ahead whose track is too young for a velocity counts as oncoming: the
     // first dodge of two robots meeting head-on falls in that time, and with the weak rule one
     // of them dodged to its left, into the other (operator_head_on: 2 contacts in 10 runs).
-    if (!obstacle.has_velocity) oncoming |= ahead_within_reach(obstacle.centroid);
-    const double speed = obstacle.velocity.norm();
-    if (!obstacle.has_velocity || speed < options_.moving_obstacle_min_speed_mps) continue;
-    oncoming |= approaches_from_ahead(obstacle.centroid, obstacle.velocity);
+    Eigen::Vector2d velocity = obstacle.velocity;
+    if (!obstacle.has_velocity) {
+      if (!ahead_within_reach(obstacle.centroid)) continue;
+      oncoming = true;
+      // Until then the worst case: it comes straight at the robot. A track gets its velocity
+      // 0.25 s after the other robot entered the local map, 2.4 m ahead at the window's edge; two
+      // Pioneers closing at full speed need 2 m to stop, so braking only then was too late
+      // (operator_head_on: front corners touching).
+      const Eigen::Vector2d towards = predicted.translation() - obstacle.centroid;
+      if (options_.moving_obstacle_assumed_speed_mps <= 0.0 || towards.norm() < 1e-6) continue;
+      velocity = options_.moving_obstacle_assumed_speed_mps * towards.normalized();
+    } else {
+      if (velocity.norm() < options_.moving_obstacle_min_speed_mps) continue;
+      oncoming |= approaches_from_ahead(obstacle.centroid, velocity);
+    }
     if (horizon_s <= 0.0) continue;
-    along_velocity(obstacle.velocity, resolution, [&](const Eigen::Vector2d& shift) {
+    along_velocity(velocity, resolution, [&](const Eigen::Vector2d& shift) {
       for (const Eigen::Vector2d& centre : obstacle.cells) obstacles_.push_back(centre + shift);
     });
   }

@@ -48,6 +48,7 @@ const std::vector<Field>& Fields() {
       COOP_REAL("moving_obstacle_margin_m", core.moving_obstacle_margin_m),
       COOP_REAL("moving_obstacle_prediction_s", core.moving_obstacle_prediction_s),
       COOP_REAL("moving_obstacle_min_speed_mps", core.moving_obstacle_min_speed_mps),
+      COOP_REAL("moving_obstacle_assumed_speed_mps", core.moving_obstacle_assumed_speed_mps),
       COOP_REAL("moving_cluster_distance_m", core.moving.cluster_distance_m),
       COOP_REAL("moving_min_fraction", core.moving.min_moving_fraction),
       COOP_REAL("moving_gate_distance_m", core.moving.gate_distance_m),

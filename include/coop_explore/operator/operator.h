@@ -31,6 +31,10 @@ struct OperatorOptions {
   double moving_obstacle_prediction_s = 1.0;   // a moving obstacle's cells are extrapolated along
                                                // its velocity this far (plus the command's delay)
   double moving_obstacle_min_speed_mps = 0.1;  // slower estimates are not extrapolated (jitter)
+  double moving_obstacle_assumed_speed_mps = 0.75;  // a moving obstacle ahead whose track is
+                                               // too young for a velocity is extrapolated as
+                                               // coming straight at the robot this fast (a
+                                               // Pioneer's top speed; 0: not extrapolated)
   double teammate_margin_m = 0.05;             // a teammate known from its state (SetTeammates):
                                                // its outline grown by this (its pose in this
                                                // robot's map is two SLAM estimates apart)
@@ -46,8 +50,12 @@ struct OperatorOptions {
   double weight_closeness = 1.0;               // score: squared distance to the request ...
   double weight_safety = 0.3;                  // ... plus unused fraction of the lookahead ...
   double weight_continuity = 0.05;             // ... plus direction change from the last command
-  double weight_keep_right = 0.1;              // ... plus turning further left than asked (avoid
+  double weight_keep_right = 0.5;              // ... plus turning further left than asked (avoid
                                                // mode): robots meeting head-on both dodge right
+                                               // (with 0.1 they split on laser noise before the
+                                               // other was tracked as moving, one left, one right;
+                                               // with 1.0 a robot stops at a wall on the right
+                                               // half of its way instead of turning left)
   double weight_keep_right_oncoming = 1.0;     // ... with this weight while a moving obstacle
                                                // comes towards the robot from ahead (a weak rule
                                                // loses to a noisy first velocity estimate)

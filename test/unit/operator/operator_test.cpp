@@ -327,6 +327,36 @@ TEST_F(OperatorTest, BlocksWhereAMovingObstacleIsGoing) {
   EXPECT_LT(predicted.command.linear_mps, static_only.command.linear_mps + 1e-12);
 }
 
+// A robot-sized box coming straight at the robot (at rest, stop mode) from 2.2 m ahead at 0.75 m/s,
+// seen moving in two scans: its track is too young for a velocity. Assumed to come on at
+// moving_obstacle_assumed_speed_mps, it blocks the straight arc earlier than the box as the laser
+// last saw it (0: the assumption off).
+TEST_F(OperatorTest, ExtrapolatesAMovingObstacleAheadBeforeItsVelocityIsKnown) {
+  const auto box = [](double x) {
+    return std::vector<Segment>{{{x, -0.25}, {x, 0.25}}, {{x, 0.25}, {x + 0.6, 0.25}}, {{x, -0.25}, {x + 0.6, -0.25}}};
+  };
+  const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
+  const auto decide = [&](double assumed_speed_mps) {
+    options_ = testing::ShippedOptions();
+    options_.moving_obstacle_assumed_speed_mps = assumed_speed_mps;
+    op_ = std::make_unique<Operator>(options_, tables_);
+    for (int k = 0; k < 3; ++k)
+      op_->AddScan(ScanWalls(sensor, box(0.313 + 2.2 - 0.075 * k), 361), sensor, base_.pose.translation(),
+                   now_ + 0.1 * k);
+    return op_->Step(base_.pose, {1.0, 0.0, true}, now_ + 0.2, 0.0);
+  };
+  const OperatorDecision seen = decide(0.0);
+  const OperatorDecision assumed = decide(0.75);
+  ASSERT_EQ(op_->movingObstacles().size(), 1u);
+  EXPECT_FALSE(op_->movingObstacles()[0].has_velocity);
+  // Extrapolated over moving_obstacle_prediction_s (1 s) at 0.75 m/s: 0.75 m closer, less the
+  // moving obstacle margin that the box's own cells have (the extrapolated ones have none), on
+  // the straight arc at 0.75 m/s.
+  const double expected_s = (0.75 * options_.moving_obstacle_prediction_s - options_.moving_obstacle_margin_m) / 0.75;
+  EXPECT_NEAR(seen.free_time_s - assumed.free_time_s, expected_s, 0.1);
+  EXPECT_GT(expected_s, 0.5);
+}
+
 // Whether the footprints of two robots overlap (the simulator's contact), checked on a dense
 // sampling of one outline against the other rectangle.
 bool FootprintsTouch(const Footprint& fp, const Pose2D& a, const Pose2D& b) {
