@@ -25,6 +25,34 @@ CellBox BoundingCells(const GridGeometry& g, const Pose2D& pose, const Footprint
           static_cast<int>(std::floor((pose.y + *extent_y - g.origin.y()) / r))};
 }
 
+// Calls hit(cell) for the occupied cells the footprint at `pose` overlaps (exact, separating
+// axes), in index order, until it returns true; returns whether it did.
+template <typename Hit>
+bool ForEachHitCell(const OccupancyGrid& grid, const Pose2D& pose, const Footprint& footprint, const Hit& hit) {
+  const GridGeometry& g = grid.geometry;
+  double ex, ey;
+  const CellBox box = BoundingCells(g, pose, footprint, &ex, &ey);
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const double h = 0.5 * g.resolution_m;
+  const double cell_on_axes = h * (std::abs(c) + std::abs(s));  // square projected on robot axes
+  const double hx = 0.5 * footprint.length_m + cell_on_axes;
+  const double hy = 0.5 * footprint.width_m + cell_on_axes;
+  const double rx = ex + h, ry = ey + h;
+  for (int cy = std::max(0, box.y0); cy <= std::min(g.height - 1, box.y1); ++cy) {
+    const int8_t* row = &grid.cells[static_cast<size_t>(cy) * g.width];
+    const double wy = g.origin.y() + (cy + 0.5) * g.resolution_m - pose.y;
+    if (std::abs(wy) >= ry) continue;
+    for (int cx = std::max(0, box.x0); cx <= std::min(g.width - 1, box.x1); ++cx) {
+      if (row[cx] == kFree) continue;
+      const double wx = g.origin.x() + (cx + 0.5) * g.resolution_m - pose.x;
+      if (std::abs(wx) >= rx) continue;
+      const double lx = c * wx + s * wy, ly = -s * wx + c * wy;
+      if (std::abs(lx) < hx && std::abs(ly) < hy && hit(cy * g.width + cx)) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 bool FootprintHitsGrid(const OccupancyGrid& grid, const Pose2D& pose, const Footprint& footprint) {
@@ -32,25 +60,16 @@ bool FootprintHitsGrid(const OccupancyGrid& grid, const Pose2D& pose, const Foot
   double ex, ey;
   const CellBox box = BoundingCells(g, pose, footprint, &ex, &ey);
   if (box.x0 < 0 || box.y0 < 0 || box.x1 >= g.width || box.y1 >= g.height) return true;
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  const double h = 0.5 * g.resolution_m;
-  const double cell_on_axes = h * (std::abs(c) + std::abs(s));  // square projected on robot axes
-  const double hx = 0.5 * footprint.length_m + cell_on_axes;
-  const double hy = 0.5 * footprint.width_m + cell_on_axes;
-  const double rx = ex + h, ry = ey + h;
-  for (int cy = box.y0; cy <= box.y1; ++cy) {
-    const int8_t* row = &grid.cells[static_cast<size_t>(cy) * g.width];
-    const double wy = g.origin.y() + (cy + 0.5) * g.resolution_m - pose.y;
-    if (std::abs(wy) >= ry) continue;
-    for (int cx = box.x0; cx <= box.x1; ++cx) {
-      if (row[cx] == kFree) continue;
-      const double wx = g.origin.x() + (cx + 0.5) * g.resolution_m - pose.x;
-      if (std::abs(wx) >= rx) continue;
-      const double lx = c * wx + s * wy, ly = -s * wx + c * wy;
-      if (std::abs(lx) < hx && std::abs(ly) < hy) return true;
-    }
-  }
-  return false;
+  return ForEachHitCell(grid, pose, footprint, [](int) { return true; });
+}
+
+std::vector<int> FootprintHitCells(const OccupancyGrid& grid, const Pose2D& pose, const Footprint& footprint) {
+  std::vector<int> cells;
+  ForEachHitCell(grid, pose, footprint, [&cells](int cell) {
+    cells.push_back(cell);
+    return false;
+  });
+  return cells;
 }
 
 bool FootprintsOverlap(const Pose2D& a, const Footprint& fa, const Pose2D& b, const Footprint& fb) {

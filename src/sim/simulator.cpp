@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "coop_explore/common/random.h"
@@ -81,6 +82,25 @@ bool Simulator::Blocked(int robot, const Pose2D& pose, double inflate_m) const {
   return false;
 }
 
+Eigen::Vector2d Simulator::ContactPoint(int robot, const Pose2D& touching) const {
+  const Robot& self = robots_[static_cast<size_t>(robot)];
+  const std::vector<int> cells = FootprintHitCells(world_.grid, touching, self.footprint);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (const int cell : cells) {
+    sum += world_.grid.geometry.indexToWorld(cell);
+    ++count;
+  }
+  for (int j = 0; j < robotCount() && count == 0; ++j)
+    if (j != robot && FootprintsOverlap(touching, self.footprint, robots_[static_cast<size_t>(j)].status.true_pose,
+                                        robots_[static_cast<size_t>(j)].footprint)) {
+      sum = robots_[static_cast<size_t>(j)].status.true_pose.translation();
+      count = 1;
+    }
+  if (count == 0) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return touching.inverse() * Eigen::Vector2d(sum / count);
+}
+
 void Simulator::MoveRobot(int i, std::vector<int>* new_contacts) {
   Robot& r = robots_[static_cast<size_t>(i)];
   const RobotModel& model = world_.robots[static_cast<size_t>(i)].model;
@@ -101,6 +121,7 @@ void Simulator::MoveRobot(int i, std::vector<int>* new_contacts) {
   const Pose2D before = r.status.true_pose;
   Pose2D pose = before;
   bool blocked = false;
+  Pose2D touching;  // the first blocked pose
   for (int k = 0; k < substeps; ++k) {
     const Pose2D next = Integrate(pose, v, sub_dt);
     if (Blocked(i, next)) {
@@ -113,6 +134,7 @@ void Simulator::MoveRobot(int i, std::vector<int>* new_contacts) {
         else
           lo = mid;
       }
+      touching = Integrate(pose, v, hi);
       if (lo > 0.0) pose = Integrate(pose, v, lo);
       blocked = true;
       break;
@@ -123,10 +145,13 @@ void Simulator::MoveRobot(int i, std::vector<int>* new_contacts) {
   r.odometry.Update(before, pose, &r.odom_rng);
   r.status.odom_pose = r.odometry.pose();
   if (blocked) {
+    const Velocity drove = v;  // v is the status' velocity, zeroed here
     r.status.velocity = Velocity{};
     if (!r.status.in_contact) {
       r.status.in_contact = true;
       ++r.status.collisions;
+      r.status.contact_velocity = drove;
+      r.status.contact_point = ContactPoint(i, touching);
       new_contacts->push_back(i);
     }
   } else if (r.status.in_contact && !Blocked(i, pose, options_.contact_release_m)) {

@@ -401,12 +401,20 @@ class SimulatorNode {
           nearest = j;
         }
       }
-      // (Its velocity is not logged: the contact has stopped it.)
       char teammate[64] = "";
       if (nearest >= 0)
         std::snprintf(teammate, sizeof(teammate), "; nearest teammate robot_%d %.2f m away", nearest, nearest_m);
-      ROS_INFO("simulator: robot_%d collided (%u so far) at (%.2f, %.2f) heading %.2f rad%s", i, robot.collisions,
-               robot.true_pose.x, robot.true_pose.y, robot.true_pose.theta, teammate);
+      // Where the body touched and how it moved (the contact has stopped it): which part of
+      // the robot, and whether the laser could see that spot, tell the avoidance's blind spots.
+      const Eigen::Vector2d& touched = robot.contact_point;
+      const sim::LaserModel& laser = sim_->spec(i).laser;
+      const Eigen::Vector2d in_laser = laser.mount.inverse() * touched;
+      const bool in_view = std::abs(std::atan2(in_laser.y(), in_laser.x())) <= 0.5 * laser.fov_rad;
+      ROS_INFO("simulator: robot_%d collided (%u so far) at (%.2f, %.2f) heading %.2f rad%s; touched at (%.2f, %.2f) "
+               "in base_link (%s the laser's view) driving %.2f m/s, %.2f rad/s",
+               i, robot.collisions, robot.true_pose.x, robot.true_pose.y, robot.true_pose.theta, teammate, touched.x(),
+               touched.y(), in_view ? "in" : "out of", robot.contact_velocity.linear_mps,
+               robot.contact_velocity.angular_rps);
     }
     if (sim_->OdomDue()) PublishOdometry(now);
     for (const int i : sim_->ScansDue()) {

@@ -20,6 +20,10 @@ struct Footprint {
 // reaches outside the grid. Cells are squares; the test is exact (separating axes).
 bool FootprintHitsGrid(const OccupancyGrid& grid, const Pose2D& pose, const Footprint& footprint);
 
+// The occupied cells (indices) the footprint at `pose` overlaps as FootprintHitsGrid tests it
+// (cells outside the grid are not listed): where a contact touched.
+std::vector<int> FootprintHitCells(const OccupancyGrid& grid, const Pose2D& pose, const Footprint& footprint);
+
 // True if the two footprints overlap (separating axes on the two rectangles).
 bool FootprintsOverlap(const Pose2D& a, const Footprint& fa, const Pose2D& b, const Footprint& fb);
 

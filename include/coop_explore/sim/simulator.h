@@ -35,6 +35,11 @@ struct RobotStatus {
   Velocity velocity;  // actual body velocity
   bool in_contact = false;
   uint32_t collisions = 0;
+  // Of the latest contact, for the log: the velocity that drove into it, and where the body
+  // touched, in base_link (the centre of the obstacle cells overlapped, or of the other robot;
+  // NaN past the grid's edge).
+  Velocity contact_velocity;
+  Eigen::Vector2d contact_point = Eigen::Vector2d::Zero();
 };
 
 // The whole team in one world, advanced in fixed steps. Deterministic: the same world, options and
@@ -85,6 +90,8 @@ class Simulator {
   };
   bool Blocked(int robot, const Pose2D& pose, double inflate_m = 0.0) const;
   void MoveRobot(int robot, std::vector<int>* new_contacts);
+  // RobotStatus::contact_point for a contact at the (blocked) pose `touching`.
+  Eigen::Vector2d ContactPoint(int robot, const Pose2D& touching) const;
 
   const World world_;
   const SimulatorOptions options_;

@@ -74,6 +74,11 @@ TEST(Collision, PushingIntoAWallWithRealisticAccelerationIsOneContact) {
   }
   EXPECT_EQ(sim.status(0).collisions, 1u);
   EXPECT_NEAR(sim.status(0).true_pose.x - 0.313, 0.1, 0.005);
+  // Touched with the rear, backing: the wall's cells overlapped, just behind the rear edge, along
+  // the whole width (centred).
+  EXPECT_LT(sim.status(0).contact_velocity.linear_mps, 0.0);
+  EXPECT_NEAR(sim.status(0).contact_point.x(), -0.313 - 0.025, 0.03);
+  EXPECT_NEAR(sim.status(0).contact_point.y(), 0.0, 0.03);
 }
 
 TEST(Collision, RotatingAgainstAWallIsBlocked) {
@@ -91,6 +96,15 @@ TEST(Collision, RotatingAgainstAWallIsBlocked) {
   }
   EXPECT_EQ(sim.status(0).collisions, 1u);
   EXPECT_LT(std::abs(sim.status(0).true_pose.theta), 0.5);
+  // Turning left on the spot, the front left and rear right corners touch first: both walls, so
+  // their cells' centre is near the body's centre, and the turn is what drove into them.
+  EXPECT_GT(sim.status(0).contact_velocity.angular_rps, 0.0);
+  EXPECT_NEAR(sim.status(0).contact_velocity.linear_mps, 0.0, 1e-12);
+  EXPECT_LT(sim.status(0).contact_point.norm(), 0.1);
+  const std::vector<int> touched = FootprintHitCells(grid, Pose2D{3.0, 2.35, 0.6}, Footprint{});
+  ASSERT_FALSE(touched.empty());
+  for (const int cell : touched) EXPECT_EQ(grid.cells[static_cast<size_t>(cell)], kOccupied);
+  EXPECT_TRUE(FootprintHitCells(grid, Pose2D{3.0, 2.35, 0.0}, Footprint{}).empty());
 }
 
 TEST(Collision, RobotsStopAtEachOther) {
@@ -107,6 +121,10 @@ TEST(Collision, RobotsStopAtEachOther) {
   EXPECT_EQ(sim.status(0).collisions, 1u);
   EXPECT_EQ(sim.status(1).collisions, 1u);
   EXPECT_NEAR(sim.status(1).true_pose.x - sim.status(0).true_pose.x, 0.626, 0.01);
+  // The other robot's centre, straight ahead, for robot 0.
+  EXPECT_NEAR(sim.status(0).contact_point.x(), 0.626, 0.02);
+  EXPECT_NEAR(sim.status(0).contact_point.y(), 0.0, 1e-6);
+  EXPECT_GT(sim.status(0).contact_velocity.linear_mps, 0.0);
 }
 
 }  // namespace
