@@ -26,12 +26,12 @@ CellBox BoundingCells(const GridGeometry& g, const Pose2D& pose, const Footprint
 }
 
 // Calls hit(cell) for the occupied cells the footprint at `pose` overlaps (exact, separating
-// axes), in index order, until it returns true; returns whether it did.
+// axes), in index order, until it returns true; returns whether it did. `box`, `ex`, `ey`:
+// BoundingCells of the footprint (the caller has them).
 template <typename Hit>
-bool ForEachHitCell(const OccupancyGrid& grid, const Pose2D& pose, const Footprint& footprint, const Hit& hit) {
+bool ForEachHitCell(const OccupancyGrid& grid, const Pose2D& pose, const Footprint& footprint, const CellBox& box,
+                    double ex, double ey, const Hit& hit) {
   const GridGeometry& g = grid.geometry;
-  double ex, ey;
-  const CellBox box = BoundingCells(g, pose, footprint, &ex, &ey);
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   const double h = 0.5 * g.resolution_m;
   const double cell_on_axes = h * (std::abs(c) + std::abs(s));  // square projected on robot axes
@@ -60,12 +60,14 @@ bool FootprintHitsGrid(const OccupancyGrid& grid, const Pose2D& pose, const Foot
   double ex, ey;
   const CellBox box = BoundingCells(g, pose, footprint, &ex, &ey);
   if (box.x0 < 0 || box.y0 < 0 || box.x1 >= g.width || box.y1 >= g.height) return true;
-  return ForEachHitCell(grid, pose, footprint, [](int) { return true; });
+  return ForEachHitCell(grid, pose, footprint, box, ex, ey, [](int) { return true; });
 }
 
 std::vector<int> FootprintHitCells(const OccupancyGrid& grid, const Pose2D& pose, const Footprint& footprint) {
+  double ex, ey;
+  const CellBox box = BoundingCells(grid.geometry, pose, footprint, &ex, &ey);
   std::vector<int> cells;
-  ForEachHitCell(grid, pose, footprint, [&cells](int cell) {
+  ForEachHitCell(grid, pose, footprint, box, ex, ey, [&cells](int cell) {
     cells.push_back(cell);
     return false;
   });
