@@ -85,20 +85,17 @@ bool Simulator::Blocked(int robot, const Pose2D& pose, double inflate_m) const {
 Eigen::Vector2d Simulator::ContactPoint(int robot, const Pose2D& touching) const {
   const Robot& self = robots_[static_cast<size_t>(robot)];
   const std::vector<int> cells = FootprintHitCells(world_.grid, touching, self.footprint);
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  int count = 0;
-  for (const int cell : cells) {
-    sum += world_.grid.geometry.indexToWorld(cell);
-    ++count;
+  if (!cells.empty()) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (const int cell : cells) sum += world_.grid.geometry.indexToWorld(cell);
+    return touching.inverse() * Eigen::Vector2d(sum / static_cast<double>(cells.size()));
   }
-  for (int j = 0; j < robotCount() && count == 0; ++j)
-    if (j != robot && FootprintsOverlap(touching, self.footprint, robots_[static_cast<size_t>(j)].status.true_pose,
-                                        robots_[static_cast<size_t>(j)].footprint)) {
-      sum = robots_[static_cast<size_t>(j)].status.true_pose.translation();
-      count = 1;
-    }
-  if (count == 0) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-  return touching.inverse() * Eigen::Vector2d(sum / count);
+  for (int j = 0; j < robotCount(); ++j) {
+    const Robot& other = robots_[static_cast<size_t>(j)];
+    if (j != robot && FootprintsOverlap(touching, self.footprint, other.status.true_pose, other.footprint))
+      return touching.inverse() * other.status.true_pose.translation();
+  }
+  return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());  // past the grid's edge
 }
 
 void Simulator::MoveRobot(int i, std::vector<int>* new_contacts) {
