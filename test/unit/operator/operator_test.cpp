@@ -275,19 +275,21 @@ TEST_F(OperatorTest, DodgesAnObstacleStraightAheadToTheRight) {
   EXPECT_LT(base_.pose.y, -0.2);  // passed on the right
 }
 
+// The three sides of a robot-sized box (0.6 x 0.5 m) a laser on the x axis sees, its face at x.
+std::vector<Segment> RobotBoxFacing(double x) {
+  return {{{x, -0.25}, {x, 0.25}}, {{x, 0.25}, {x + 0.6, 0.25}}, {{x, -0.25}, {x + 0.6, -0.25}}};
+}
+
 // A robot-sized box that drove up to 0.9 m ahead: its cells are moving, so the operator counts
 // the extra margin from them (clearance, speed); the same box standing there all along is static.
 TEST_F(OperatorTest, KeepsMoreDistanceToMovingObstacles) {
-  const auto box_at = [](double x) {
-    return std::vector<Segment>{{{x, -0.25}, {x, 0.25}}, {{x, 0.25}, {x + 0.6, 0.25}}, {{x, -0.25}, {x + 0.6, -0.25}}};
-  };
   const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
   const double face = 0.313 + 0.9;
   const auto decide = [&](bool moving) {
     SetUp();
     for (int k = 0; k < 15; ++k) {
       const double x = moving ? std::max(face, face + 1.0 - 0.1 * k) : face;
-      op_->AddScan(ScanWalls(sensor, box_at(x), 361), sensor, base_.pose.translation(), now_ + 0.1 * k);
+      op_->AddScan(ScanWalls(sensor, RobotBoxFacing(x), 361), sensor, base_.pose.translation(), now_ + 0.1 * k);
     }
     return op_->Step(base_.pose, {1.0, 0.0, true}, now_, 0.0);
   };
@@ -332,16 +334,13 @@ TEST_F(OperatorTest, BlocksWhereAMovingObstacleIsGoing) {
 // moving_obstacle_assumed_speed_mps, it blocks the straight arc earlier than the box as the laser
 // last saw it (0: the assumption off).
 TEST_F(OperatorTest, ExtrapolatesAMovingObstacleAheadBeforeItsVelocityIsKnown) {
-  const auto box = [](double x) {
-    return std::vector<Segment>{{{x, -0.25}, {x, 0.25}}, {{x, 0.25}, {x + 0.6, 0.25}}, {{x, -0.25}, {x + 0.6, -0.25}}};
-  };
   const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
   const auto decide = [&](double assumed_speed_mps) {
     options_ = testing::ShippedOptions();
     options_.moving_obstacle_assumed_speed_mps = assumed_speed_mps;
     op_ = std::make_unique<Operator>(options_, tables_);
     for (int k = 0; k < 3; ++k)
-      op_->AddScan(ScanWalls(sensor, box(0.313 + 2.2 - 0.075 * k), 361), sensor, base_.pose.translation(),
+      op_->AddScan(ScanWalls(sensor, RobotBoxFacing(0.313 + 2.2 - 0.075 * k), 361), sensor, base_.pose.translation(),
                    now_ + 0.1 * k);
     return op_->Step(base_.pose, {1.0, 0.0, true}, now_ + 0.2, 0.0);
   };
@@ -434,9 +433,6 @@ TEST_F(OperatorTest, TheEscapeDrivesForwardWhenBackingOffIsBlocked) {
 // inched forward in a queue, it turns on the spot): no margin, as for the static box. With a
 // velocity in its state, the margin again.
 TEST_F(OperatorTest, NoMovingMarginOnATeammateStandingStill) {
-  const auto box_at = [](double x) {
-    return std::vector<Segment>{{{x, -0.25}, {x, 0.25}}, {{x, 0.25}, {x + 0.6, 0.25}}, {{x, -0.25}, {x + 0.6, -0.25}}};
-  };
   const Pose2D sensor = base_.pose * Pose2D{0.16, 0.0, 0.0};
   const double face = 0.313 + 0.9;
   const auto decide = [&](bool teammate, double speed) {
@@ -449,7 +445,7 @@ TEST_F(OperatorTest, NoMovingMarginOnATeammateStandingStill) {
       op_->SetTeammates({body});
     }
     for (int k = 0; k < 15; ++k)
-      op_->AddScan(ScanWalls(sensor, box_at(std::max(face, face + 1.0 - 0.1 * k)), 361), sensor,
+      op_->AddScan(ScanWalls(sensor, RobotBoxFacing(std::max(face, face + 1.0 - 0.1 * k)), 361), sensor,
                    base_.pose.translation(), now_ + 0.1 * k);
     return op_->Step(base_.pose, {1.0, 0.0, true}, now_, 0.0);
   };
