@@ -188,6 +188,10 @@ class NavigatorNode {
     CostmapBuilder::UpdateStats stats;
     costmap_builder_.update(cleaned, &stats);
     costmap_changed_ = costmap_changed_ || stats.changed_cells > 0;
+    if (!map_received_)
+      ROS_INFO("navigator %d: first map: %dx%d cells of %.3f m", config_.robot_id, grid->geometry.width,
+               grid->geometry.height, grid->geometry.resolution_m);
+    map_received_ = true;
     ROS_DEBUG("navigator %d: costmap %dx%d, %d cells changed, %d tiles, full %d", config_.robot_id, grid->geometry.width,
               grid->geometry.height, stats.changed_cells, stats.recomputed_tiles, stats.full_rebuild);
   }
@@ -754,6 +758,7 @@ class NavigatorNode {
   ExploreServer explore_server_;
   ros::Publisher cmd_pub_, plan_pub_, state_pub_, frontier_pub_, marker_pub_;
   ros::Subscriber map_sub_, team_sub_, simple_goal_sub_;
+  bool map_received_ = false;  // for the log
   ros::ServiceServer stop_srv_, pause_srv_;
   std::optional<ClockTimer> control_timer_, state_timer_;
 

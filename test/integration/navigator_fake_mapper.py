@@ -1,12 +1,12 @@
 #!/usr/bin/python3
-"""Test helper standing in for the mappers in the navigator's rostests: republishes the
-simulator's ground-truth map (/sim/map, frame `world`) as every robot's `robot_<i>/map` (frame
-`map`, which coincides with `world` in simulation), latched, and localizes each robot perfectly as
-a mapper would: `map -> robot_<i>/odom` = ground truth x odometry^-1, from the simulator's
-`robot_<i>/base_pose_ground_truth` and `robot_<i>/odom` of the same stamp (the odometry message
-carries the pose of the `odom -> base_link` tf of that stamp; with odometry noise on, a static
-start-pose transform would let the robot drift off its plan). Before the first ground truth, the
-start pose (odometry starts at identity there).
+"""Test helper standing in for the mappers in the navigator's rostests: republishes the simulator's
+ground-truth map (/sim/map, frame `world`) as every robot's `robot_<i>/map` (frame `map`, which
+coincides with `world` in simulation), latched (and again to a late subscriber), and localizes
+each robot perfectly as a mapper would: `map -> robot_<i>/odom` = ground truth x odometry^-1,
+from the simulator's `robot_<i>/base_pose_ground_truth` and `robot_<i>/odom` of the same stamp
+(the odometry message carries the pose of the `odom -> base_link` tf of that stamp; with odometry
+noise on, a static start-pose transform would let the robot drift off its plan). Before the first
+ground truth, the start pose (odometry starts at identity there).
 
 The correction is stamped CORRECTION_HORIZON_S after the ground truth it comes from, as the
 mapper stamps its latest correction `now`: a lookup of `map -> base_link` at the latest time then
@@ -38,6 +38,7 @@ ODOM_PERIOD_S = 0.05  # the simulator's ground truth rate (config/simulator.yaml
 CORRECTION_HORIZON_S = 0.2
 # Unpaired messages kept per robot and topic (a few odometry periods).
 PENDING_MAX = 20
+CONNECTION_POLL_S = 0.5  # wall time
 
 
 def parse_starts(text):
@@ -135,13 +136,29 @@ def main():
     pubs = [rospy.Publisher("/robot_%d/map" % i, OccupancyGrid, queue_size=1, latch=True)
             for i in range(robots)]
 
+    latest = []
+
     def relay(msg):
         msg.header.frame_id = "map"
+        latest[:] = [msg]
         for pub in pubs:
             pub.publish(msg)
 
     rospy.Subscriber("/sim/map", OccupancyGrid, relay, queue_size=1)
-    rospy.spin()
+    # A latched message can miss a subscriber that connects while it is being published
+    # (navigator_door: robot 2's navigator, the last to connect, never got the map and refused its
+    # goal with "no map received yet"), so each robot's map goes out once more when its topic has
+    # gained a connection. Only then: the navigators clear the map around the robots' positions
+    # (a teammate's body is no wall) and ground truth has walls there.
+    connections = [0] * robots
+    while not rospy.is_shutdown():
+        time.sleep(CONNECTION_POLL_S)
+        for i, pub in enumerate(pubs):
+            n = pub.get_num_connections()
+            if latest and n > connections[i]:
+                pub.publish(latest[0])
+            if latest:
+                connections[i] = n
 
 
 if __name__ == "__main__":
