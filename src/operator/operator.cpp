@@ -5,6 +5,8 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <utility>
 
 #include "coop_explore/common/unicycle.h"
 
@@ -74,13 +76,52 @@ std::vector<std::string> OperatorOptions::Validate() const {
   return problems;
 }
 
-OperatorTables BuildOperatorTables(const OperatorOptions& options) {
+namespace {
+
+// The options of the keep and the select table.
+std::pair<ArcTableOptions, ArcTableOptions> TableOptions(const OperatorOptions& options) {
   ArcTableOptions keep = options.arcs;
   keep.obstacle_radius_m =
       0.5 * std::sqrt(2.0) * options.local_map.resolution_m + options.safety_margin_m;
   ArcTableOptions select = keep;
   select.obstacle_radius_m += options.selection_margin_m;
+  return {keep, select};
+}
+
+bool SameTable(const ArcTableOptions& a, const ArcTableOptions& b) {
+  return a.footprint.length_m == b.footprint.length_m && a.footprint.width_m == b.footprint.width_m &&
+         a.footprint.center_x_m == b.footprint.center_x_m &&
+         a.max_linear_velocity_mps == b.max_linear_velocity_mps &&
+         a.max_angular_velocity_rps == b.max_angular_velocity_rps && a.arc_count == b.arc_count &&
+         a.lookahead_distance_m == b.lookahead_distance_m && a.lookahead_angle_rad == b.lookahead_angle_rad &&
+         a.obstacle_radius_m == b.obstacle_radius_m && a.table_resolution_m == b.table_resolution_m &&
+         a.sample_step_m == b.sample_step_m;
+}
+
+}  // namespace
+
+OperatorTables BuildOperatorTables(const OperatorOptions& options) {
+  const auto [keep, select] = TableOptions(options);
   return {std::make_shared<const ArcTable>(keep), std::make_shared<const ArcTable>(select)};
+}
+
+OperatorTables SharedOperatorTables(const OperatorOptions& options) {
+  struct Built {
+    ArcTableOptions keep, select;
+    std::weak_ptr<const ArcTable> keep_table, select_table;
+  };
+  static std::mutex mutex;
+  static std::vector<Built> built;
+  const auto [keep, select] = TableOptions(options);
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const Built& b : built) {
+    if (!SameTable(b.keep, keep) || !SameTable(b.select, select)) continue;
+    OperatorTables tables{b.keep_table.lock(), b.select_table.lock()};
+    if (tables.keep && tables.select) return tables;
+  }
+  OperatorTables tables = BuildOperatorTables(options);
+  built.push_back({keep, select, tables.keep, tables.select});
+  return tables;
 }
 
 Operator::Operator(const OperatorOptions& options) : Operator(options, BuildOperatorTables(options)) {}

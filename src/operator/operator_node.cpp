@@ -323,7 +323,7 @@ std::shared_ptr<void> CreateOperatorNode(ros::NodeHandle nh, ros::NodeHandle pnh
     ROS_FATAL("operator %d: refusing to start (%zu parameter problems)", robot_id, problems.size());
     return nullptr;
   }
-  auto core = std::make_unique<Operator>(params.core);
+  auto core = std::make_unique<Operator>(params.core, SharedOperatorTables(params.core));
   ROS_INFO("operator %d: frames %s -> %s, %zu arcs, lookup of %zu entries", robot_id,
            frames.odom.c_str(), frames.base.c_str(), core->arcTable().arcs().size(),
            core->arcTable().entryCount());

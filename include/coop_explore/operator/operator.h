@@ -82,6 +82,10 @@ struct OperatorTables {
   std::shared_ptr<const ArcTable> select;
 };
 OperatorTables BuildOperatorTables(const OperatorOptions& options);
+// The same tables, shared by every caller in the process whose options give the same tables
+// (thread-safe): a team's operators, nodelets in one manager, then look up one copy (5 MB a robot
+// otherwise, which the steps' lookups streamed through the caches).
+OperatorTables SharedOperatorTables(const OperatorOptions& options);
 
 // What the navigator asks for (coop_explore/Command): fractions of the velocity limits.
 struct DesiredMotion {

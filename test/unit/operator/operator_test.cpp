@@ -72,6 +72,20 @@ class OperatorTest : public ::testing::Test {
 
 OperatorTables OperatorTest::tables_;
 
+TEST(SharedOperatorTables, OneCopyPerDistinctTable) {
+  OperatorOptions options = testing::ShippedOptions();
+  const OperatorTables a = SharedOperatorTables(options), b = SharedOperatorTables(options);
+  EXPECT_EQ(a.keep, b.keep);
+  EXPECT_EQ(a.select, b.select);
+  EXPECT_NE(a.keep, a.select);
+  options.safety_margin_m += 0.01;  // other growths: other tables
+  const OperatorTables c = SharedOperatorTables(options);
+  EXPECT_NE(c.keep, a.keep);
+  EXPECT_NE(c.select, a.select);
+  EXPECT_NEAR(c.keep->growth_m(), a.keep->growth_m() + 0.01, 1e-12);
+  EXPECT_EQ(a.keep->entryCount(), BuildOperatorTables(testing::ShippedOptions()).keep->entryCount());
+}
+
 TEST_F(OperatorTest, PicksStraightWhenFreeAndRespectsTheLimits) {
   const auto decisions = Drive({1.0, 0.0, false}, 40);
   double last_v = 0.0;
