@@ -138,6 +138,7 @@ Operator::Operator(const OperatorOptions& options, OperatorTables tables)
          table_->options().footprint.length_m == options.arcs.footprint.length_m &&
          std::abs(select_table_->options().obstacle_radius_m - table_->options().obstacle_radius_m -
                   options.selection_margin_m) < 1e-9);
+  BuildNoCloserSweeps();
 }
 
 ScanInsertResult Operator::AddScan(const LaserScan2D& scan, const Pose2D& sensor_pose,
@@ -271,25 +272,35 @@ void Operator::UpdateStuck(const Pose2D& robot_pose, const DesiredMotion& desire
   }
 }
 
+void Operator::BuildNoCloserSweeps() {
+  // Brute force over a short horizon: these are the few cells right at the footprint.
+  constexpr double kHorizonS = 0.6, kStepM = 0.005;
+  const Footprint& fp = options_.arcs.footprint;
+  for (const Arc& arc : table_->arcs()) {
+    NoCloserSweep sweep;
+    const double horizon = std::min(kHorizonS, arc.horizon_s);
+    sweep.dt = kStepM / (std::abs(arc.linear_mps) + std::abs(arc.angular_rps) * fp.OuterRadius());
+    for (double t = sweep.dt; t <= horizon + 1e-9; t += sweep.dt)
+      sweep.samples.push_back({t, PlacedFootprint(fp, IntegrateUnicycle(Pose2D(), arc.linear_mps, arc.angular_rps, t))});
+    no_closer_sweeps_.push_back(std::move(sweep));
+  }
+}
+
 void Operator::NoCloserTimes(const std::vector<std::pair<Eigen::Vector2d, double>>& points,
                              std::vector<double>* free_time_s) const {
-  // Brute force over a short horizon: these are the few cells right at the footprint.
-  constexpr double kHorizonS = 0.6, kStepM = 0.005, kSlack = 1e-4;
-  const Footprint& fp = options_.arcs.footprint;
+  constexpr double kSlack = 1e-4;
   const std::vector<Arc>& arcs = table_->arcs();
   free_time_s->resize(arcs.size());
   for (size_t a = 0; a < arcs.size(); ++a) {
-    const Arc& arc = arcs[a];
-    const double horizon = std::min(kHorizonS, arc.horizon_s);
-    const double dt = kStepM / (std::abs(arc.linear_mps) + std::abs(arc.angular_rps) * fp.OuterRadius());
-    double free = arc.horizon_s;
-    for (double t = dt; t <= horizon + 1e-9 && free == arc.horizon_s; t += dt) {
-      const PlacedFootprint placed(fp, IntegrateUnicycle(Pose2D(), arc.linear_mps, arc.angular_rps, t));
+    const NoCloserSweep& sweep = no_closer_sweeps_[a];
+    double free = arcs[a].horizon_s;
+    for (const NoCloserSweep::Sample& sample : sweep.samples) {
       for (const auto& [q, start_distance] : points)
-        if (placed.distanceTo(q) < start_distance - kSlack) {
-          free = t - dt;
+        if (sample.placed.closerThan(q, start_distance - kSlack)) {
+          free = sample.t - sweep.dt;
           break;
         }
+      if (free != arcs[a].horizon_s) break;
     }
     (*free_time_s)[a] = free;
   }

@@ -36,8 +36,14 @@ class PlacedFootprint {
  public:
   PlacedFootprint(const Footprint& footprint, const Pose2D& pose);
   double distanceTo(const Eigen::Vector2d& point) const;
+  // distanceTo(point) < limit, exactly, mostly without the hypot: the squared distance decides
+  // unless it is within a relative 1e-9 of limit^2 (far above the rounding of either).
+  bool closerThan(const Eigen::Vector2d& point, double limit) const;
 
  private:
+  // The point's distance beyond the rectangle along its x and y (0 inside).
+  Eigen::Vector2d Gap(const Eigen::Vector2d& point) const;
+
   const Footprint& footprint_;
   Pose2D pose_;
   double cos_, sin_;

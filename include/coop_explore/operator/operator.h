@@ -181,6 +181,9 @@ class Operator {
   // horizon if it moves away from all of them within a short brute-force check).
   void NoCloserTimes(const std::vector<std::pair<Eigen::Vector2d, double>>& points,
                      std::vector<double>* free_time_s) const;
+  // NoCloserTimes' footprint placements along each arc: the same every step, so made once (the
+  // sines and cosines were most of its time).
+  void BuildNoCloserSweeps();
   OperatorDecision BrakeAlongLastArc(double dt_s) const;
   void UpdateStuck(const Pose2D& robot_pose, const DesiredMotion& desired, double now_s);
   void Commit(const OperatorDecision& decision, double now_s);
@@ -224,6 +227,16 @@ class Operator {
   std::vector<Eigen::Vector2d> unseen_points_;  // base_link: the unseen ground's edge behind
   std::vector<std::pair<Eigen::Vector2d, double>> unseen_touching_;
   std::vector<double> unseen_free_s_;
+
+  struct NoCloserSweep {
+    struct Sample {
+      double t;  // seconds along the arc at scale 1
+      PlacedFootprint placed;
+    };
+    double dt = 0.0;
+    std::vector<Sample> samples;
+  };
+  std::vector<NoCloserSweep> no_closer_sweeps_;  // per arc of table_
 };
 
 }  // namespace op
