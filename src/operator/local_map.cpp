@@ -176,10 +176,15 @@ void LocalMap::ForgetLatestHits() {
 
 std::vector<Eigen::Vector2d> LocalMap::OccupiedCentres() const {
   std::vector<Eigen::Vector2d> centres;
+  OccupiedCentres(&centres);
+  return centres;
+}
+
+void LocalMap::OccupiedCentres(std::vector<Eigen::Vector2d>* centres) const {
+  centres->clear();
   const GridGeometry& g = cells_.geometry;
   for (int i = 0; i < g.size(); ++i)
-    if (cells_.cells[static_cast<size_t>(i)] == kOccupiedCell) centres.push_back(g.indexToWorld(i));
-  return centres;
+    if (cells_.cells[static_cast<size_t>(i)] == kOccupiedCell) centres->push_back(g.indexToWorld(i));
 }
 
 std::vector<Eigen::Vector2d> LocalMap::UnknownEdgeCentres(const Eigen::Vector2d& centre, double half_side_m) const {

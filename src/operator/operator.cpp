@@ -347,7 +347,6 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   const double reach = table_->reach_m();
   double front_clearance = std::numeric_limits<double>::infinity();
   double rear_clearance = front_clearance;
-  points_.clear();
   band_points_.clear();
   far_points_.clear();
   touching_.clear();
@@ -357,7 +356,7 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   // point per local map cell of travel, over the command's delay plus the prediction horizon.
   // Those points constrain the arcs only, not the clearance (the robot slows down for what is
   // near, not for what may come).
-  obstacles_ = local_map_.OccupiedCentres();
+  local_map_.OccupiedCentres(&obstacles_);
   if (options_.moving_obstacle_margin_m > 0.0) {
     constexpr int kRing = 8;
     // A teammate whose state shows it standing still (turning on the spot, inching in a queue)
@@ -457,7 +456,6 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
       touching_.push_back({q, distance});
       continue;
     }
-    points_.push_back(q);
     (distance <= select_table_->startBlockingDistance() ? band_points_ : far_points_).push_back(q);
   }
   // The escape is the operator's own idea, not the navigator's request: with
@@ -467,11 +465,14 @@ OperatorDecision Operator::Step(const Pose2D& robot_pose, const DesiredMotion& r
   unseen_touching_.clear();
   if ((escaping && options_.escape_over_seen_ground_only) || options_.reverse_over_seen_ground_only)
     LimitReversingToSeenGround(robot_pose, to_robot, reach);
-  table_->FreeTimes(points_, &free_time_s_);
+  // Keep over all points is the smaller of keep over each part: the band's lookups once, not twice.
+  table_->FreeTimes(far_points_, &free_time_s_);
   select_table_->FreeTimes(far_points_, &select_free_s_);
   table_->FreeTimes(band_points_, &band_free_s_);
-  for (size_t a = 0; a < select_free_s_.size(); ++a)
+  for (size_t a = 0; a < select_free_s_.size(); ++a) {
     select_free_s_[a] = std::min(select_free_s_[a], band_free_s_[a]);
+    free_time_s_[a] = std::min(free_time_s_[a], band_free_s_[a]);
+  }
   if (!touching_.empty()) {
     NoCloserTimes(touching_, &band_free_s_);
     for (size_t a = 0; a < select_free_s_.size(); ++a) {

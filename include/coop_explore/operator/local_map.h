@@ -76,6 +76,9 @@ class LocalMap {
   const GridGeometry& geometry() const { return cells_.geometry; }
   // Centres (odom) of all occupied cells.
   std::vector<Eigen::Vector2d> OccupiedCentres() const;
+  // The same into `centres` (cleared first; its memory is reused: the operator's step calls it
+  // with every scan).
+  void OccupiedCentres(std::vector<Eigen::Vector2d>* centres) const;
   // Centres (odom) of the unknown cells next to (4-neighbour) a known one: the edge of what the
   // laser has seen, within the square of half side `half_side_m` around `centre` (odom). With
   // escape_over_seen_ground_only the operator's escape does not back across it.

@@ -219,9 +219,9 @@ class Operator {
   double progress_anchor_s_ = -1.0;
 
   // Scratch: obstacle points in odom (cells, rings around moving cells, then the moving cells'
-  // extrapolations from index predicted_begin_ on); in base_link (all; those
-  // in the selection band), free times per arc.
-  std::vector<Eigen::Vector2d> obstacles_, points_, band_points_, far_points_;
+  // extrapolations from index predicted_begin_ on); in base_link (those in the selection band,
+  // those beyond it), free times per arc.
+  std::vector<Eigen::Vector2d> obstacles_, band_points_, far_points_;
   std::vector<std::pair<Eigen::Vector2d, double>> touching_;
   std::vector<double> free_time_s_, select_free_s_, band_free_s_;
   std::vector<Eigen::Vector2d> unseen_points_;  // base_link: the unseen ground's edge behind
