@@ -1,6 +1,7 @@
 #include "coop_explore/navigator/costmap_builder.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -129,22 +130,37 @@ const Costmap& CostmapBuilder::update(const OccupancyGrid& grid, UpdateStats* st
   next.geometry = ng;
   next.occupancy.resize(grid.cells.size());
   next.penalty.assign(grid.cells.size(), kBlocked);
+  // Normalize by table, and per row the span of cells inside the old map found once (this loop
+  // over every cell of every map each navigator gets was a third of its map handling).
+  std::array<int8_t, 256> normalized;
+  for (int v = -128; v < 128; ++v)
+    normalized[static_cast<uint8_t>(v)] = Normalize(static_cast<int8_t>(v), options_.occupied_threshold);
   for (int y = 0; y < ng.height; ++y) {
     const int oy = y - shift_y;
+    // Old cell (x - shift_x, oy) exists for x in [inside_begin, inside_end).
+    int inside_begin = ng.width, inside_end = ng.width;
+    if (oy >= 0 && oy < og.height) {
+      inside_begin = std::clamp(shift_x, 0, ng.width);
+      inside_end = std::clamp(og.width + shift_x, inside_begin, ng.width);
+    }
+    const size_t row = static_cast<size_t>(ng.index(0, y));
+    const auto changed = [&](int x) {
+      ++st.changed_cells;
+      changed_tile[static_cast<size_t>((y / tile) * tiles_x + x / tile)] = 1;
+    };
     for (int x = 0; x < ng.width; ++x) {
-      const size_t i = static_cast<size_t>(ng.index(x, y));
-      const int8_t value = Normalize(grid.cells[i], options_.occupied_threshold);
+      const size_t i = row + static_cast<size_t>(x);
+      const int8_t value = normalized[static_cast<uint8_t>(grid.cells[i])];
       next.occupancy[i] = value;
-      const int ox = x - shift_x;
-      const bool inside_old = og.contains(ox, oy);
-      const size_t oi = inside_old ? static_cast<size_t>(og.index(ox, oy)) : 0;
-      const int8_t old_value = inside_old ? costmap_.occupancy[oi] : kUnknown;
-      if (value != old_value) {
-        ++st.changed_cells;
-        changed_tile[static_cast<size_t>((y / tile) * tiles_x + x / tile)] = 1;
-      } else if (inside_old) {
-        next.penalty[i] = costmap_.penalty[oi];
+      if (x < inside_begin || x >= inside_end) {
+        if (value != kUnknown) changed(x);
+        continue;
       }
+      const size_t oi = static_cast<size_t>(og.index(x - shift_x, oy));
+      if (value != costmap_.occupancy[oi])
+        changed(x);
+      else
+        next.penalty[i] = costmap_.penalty[oi];
     }
   }
   if (st.changed_cells == 0 && ng == og) return costmap_;  // nothing to do
@@ -168,20 +184,35 @@ const Costmap& CostmapBuilder::update(const OccupancyGrid& grid, UpdateStats* st
     st.recomputed_tiles = static_cast<int>(dirty.size());
     return costmap_;
   }
-  // Recompute runs of dirty tiles along each tile row.
+  // Recompute runs of dirty tiles along each tile row, one region for a run that the rows below
+  // repeat (the same first and last tile): each region's window reaches `influence` beyond it, so
+  // a block of dirty tiles as one region transforms less than row by row. The penalties do not
+  // depend on the window (it holds every obstacle within reach of the region's cells).
+  const auto dirty_at = [&](int tx, int ty) {
+    return tx >= 0 && tx < tiles_x && dirty[static_cast<size_t>(ty * tiles_x + tx)] != 0;
+  };
+  const auto same_run = [&](int tx, int end, int ty) {
+    if (dirty_at(tx - 1, ty) || dirty_at(end, ty)) return false;
+    for (int x = tx; x < end; ++x)
+      if (!dirty_at(x, ty)) return false;
+    return true;
+  };
   for (int ty = 0; ty < tiles_y; ++ty) {
     int tx = 0;
     while (tx < tiles_x) {
-      if (!dirty[static_cast<size_t>(ty * tiles_x + tx)]) {
+      if (!dirty_at(tx, ty)) {
         ++tx;
         continue;
       }
       int end = tx;
-      while (end < tiles_x && dirty[static_cast<size_t>(ty * tiles_x + end)]) ++end;
+      while (dirty_at(end, ty)) ++end;
+      int bottom = ty + 1;
+      for (; bottom < tiles_y && same_run(tx, end, bottom); ++bottom)
+        std::fill(&dirty[static_cast<size_t>(bottom * tiles_x + tx)], &dirty[static_cast<size_t>(bottom * tiles_x + end)], 0);
       const Rect region{tx * tile, ty * tile, std::min(ng.width, end * tile),
-                        std::min(ng.height, (ty + 1) * tile)};
+                        std::min(ng.height, bottom * tile)};
       RecomputeRegion(region, influence, options_, &costmap_);
-      st.recomputed_tiles += end - tx;
+      st.recomputed_tiles += (end - tx) * (bottom - ty);
       tx = end;
     }
   }
