@@ -127,6 +127,7 @@ Mapper::Mapper(const MapperOptions& options, int robot_id, const std::vector<Pos
       graph_(options.graph),
       grid_(options.grid),
       chains_(start_poses.size()),
+      gap_starts_(start_poses.size()),
       by_stamp_(start_poses.size()),
       layouts_(start_poses.size()),
       prior_node_(start_poses.size(), -1),
@@ -283,6 +284,15 @@ int Mapper::Insert(Keyframe kf) {
   }
   if (upper_nb) odom_edges_[{r, s}] = odom_edge(id, upper_nb->second);
   chain[s] = id;
+  // The chain's gaps, for Stats (called after every keyframe: walking all chains there was ~1 %
+  // of a team's CPU late in a run).
+  std::vector<uint32_t>& gap_starts = gap_starts_[static_cast<size_t>(r)];
+  gap_starts.clear();
+  uint32_t expected = 0;
+  for (const auto& entry : chain) {
+    if (entry.first > expected) gap_starts.push_back(expected);
+    expected = entry.first + 1;
+  }
   by_stamp_[static_cast<size_t>(r)].emplace(nodes_[static_cast<size_t>(id)].keyframe.stamp_s, id);
 
   // A chain without its keyframe 0 is anchored by a weak prior at the sender's estimate.
@@ -799,11 +809,7 @@ MapperStats Mapper::Stats() const {
     const auto& chain = chains_[static_cast<size_t>(r)];
     st.keyframes_per_robot.push_back(static_cast<uint32_t>(chain.size()));
     st.total_keyframes += static_cast<uint32_t>(chain.size());
-    uint32_t expected = 0;
-    for (const auto& [seq, node] : chain) {
-      if (seq > expected) st.gaps.push_back({r, expected});
-      expected = seq + 1;
-    }
+    for (const uint32_t seq : gap_starts_[static_cast<size_t>(r)]) st.gaps.push_back({r, seq});
   }
   st.loop_closures = loop_closures_;
   st.rejected_loop_closures = rejected_loop_closures_;

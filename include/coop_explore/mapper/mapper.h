@@ -324,6 +324,7 @@ class Mapper {
   GridBuilder grid_;
   std::vector<Node> nodes_;                        // index = graph id
   std::vector<std::map<uint32_t, int>> chains_;    // per robot: seq -> node
+  std::vector<std::vector<uint32_t>> gap_starts_;  // per robot: first missing seq of each gap in chains_
   std::vector<std::multimap<double, int>> by_stamp_;  // per robot: stamp -> node
   std::vector<std::optional<ScanLayout>> layouts_; // per robot: first layout seen
   std::vector<int> prior_node_;                    // per robot: node with a gap prior, or -1
