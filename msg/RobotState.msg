@@ -12,3 +12,6 @@ bool has_target
 geometry_msgs/Pose2D target   # current target in map (valid if has_target)
 uint8 status
 string reason                 # why FAILED / WAITING, empty otherwise
+bool yielding                 # giving way to a teammate (off to a refuge, or waiting there)
+bool waives_right_of_way      # yielding to a teammate it has right of way over (one stuck in its
+                              # way, yielding to it): the team ignores its right of way meanwhile

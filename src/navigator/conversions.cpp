@@ -102,6 +102,8 @@ std::optional<TeamMemberState> FromRobotStateMsg(const coop_explore::RobotState&
     return std::nullopt;
   }
   s.status = msg.status;
+  s.yielding = msg.yielding;
+  s.waives_right_of_way = msg.waives_right_of_way;
   s.stamp_s = msg.header.stamp.toSec();
   return s;
 }

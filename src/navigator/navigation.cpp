@@ -92,6 +92,10 @@ Plan Navigation::start(const NavigationGoal& goal, const Costmap& costmap, const
     recoveries_ = 0;
     yields_ = 0;
     waits_ = 0;
+    waited_for_.clear();
+    yield_to_.clear();
+    gave_right_of_way_ = false;
+    joinRightOfWay();
   }
   recovery_start_s_.reset();
   yield_start_s_.reset();
@@ -125,6 +129,8 @@ namespace {
 constexpr double kBackOffClearanceM = 1.3;
 // Positions of one teammate from two lists (its state's pose in both) are this close.
 constexpr double kSameRobotM = 0.05;
+// A teammate that stayed this close to where it was stood still (as StillnessTracker's default).
+constexpr double kStillM = 0.3;
 
 bool AnyWithin(const std::vector<Eigen::Vector2d>& robots, const Eigen::Vector2d& position, double radius) {
   for (const Eigen::Vector2d& robot : robots)
@@ -192,7 +198,26 @@ double DistanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen:
 }  // namespace
 
 bool Navigation::rightOfWayWithin(const Eigen::Vector2d& position, double radius) const {
-  return AnyWithin(right_of_way_, position, radius);
+  return AnyWithin(with_right_of_way_, position, radius);
+}
+
+void Navigation::followYieldTo(const std::vector<Eigen::Vector2d>& other_robots) {
+  // States come at 4 Hz: a teammate moves a few centimetres from one to the next.
+  constexpr double kFollowM = 0.5;
+  std::vector<Eigen::Vector2d> followed;
+  for (const Eigen::Vector2d& p : yield_to_) {
+    const Eigen::Vector2d* nearest = nullptr;
+    for (const Eigen::Vector2d& q : other_robots)
+      if ((q - p).norm() <= kFollowM && (!nearest || (q - p).norm() < (*nearest - p).norm())) nearest = &q;
+    if (nearest) followed.push_back(*nearest);
+  }
+  yield_to_ = std::move(followed);
+  joinRightOfWay();
+}
+
+void Navigation::joinRightOfWay() {
+  with_right_of_way_ = right_of_way_;
+  with_right_of_way_.insert(with_right_of_way_.end(), yield_to_.begin(), yield_to_.end());
 }
 
 void StillnessTracker::update(int id, const Eigen::Vector2d& position, double stamp_s) {
@@ -244,7 +269,7 @@ std::vector<Eigen::Vector2d> Navigation::wayAhead(const Pose2D& pose, double len
   return ahead;
 }
 
-bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhead(pose, right_of_way_); }
+bool Navigation::rightOfWayAhead(const Pose2D& pose) const { return teammateAhead(pose, with_right_of_way_); }
 
 bool Navigation::holdWithin(bool wanted, double now_s) {
   if (!wanted) {
@@ -261,7 +286,7 @@ bool Navigation::holdWithin(bool wanted, double now_s) {
 
 bool Navigation::rightOfWayInFront(const Pose2D& pose, double radius) const {
   const Eigen::Vector2d heading(std::cos(pose.theta), std::sin(pose.theta));
-  for (const Eigen::Vector2d& robot : right_of_way_) {
+  for (const Eigen::Vector2d& robot : with_right_of_way_) {
     const Eigen::Vector2d to = robot - pose.translation();
     if (to.squaredNorm() <= radius * radius && to.dot(heading) > 0.0) return true;
   }
@@ -274,6 +299,11 @@ bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vect
 
 bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots,
                                double radius) const {
+  return !teammatesAhead(pose, robots, radius).empty();
+}
+
+std::vector<Eigen::Vector2d> Navigation::teammatesAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots,
+                                                        double radius) const {
   // The way ahead, `radius` of it (the heading where there is no path). A teammate counts
   // where its body is on that way (within team_clearance_radius_m, the reach of another robot's
   // footprint): teammates behind follow the same way, and one beside the way (at a door the
@@ -289,17 +319,18 @@ bool Navigation::teammateAhead(const Pose2D& pose, const std::vector<Eigen::Vect
     }
   if (direction.norm() < 1e-6) direction = Eigen::Vector2d(std::cos(pose.theta), std::sin(pose.theta));
   const double r2 = radius * radius;
+  std::vector<Eigen::Vector2d> found;
   for (const Eigen::Vector2d& robot : robots) {
     const Eigen::Vector2d to = robot - pose.translation();
     if (to.squaredNorm() <= r2 && to.dot(direction) > 0.0 &&
         DistanceToPolyline(ahead, robot) <= options_.planner.team_clearance_radius_m)
-      return true;
+      found.push_back(robot);
   }
-  return false;
+  return found;
 }
 
 bool Navigation::rightOfWayOnTheWay() const {
-  for (const Eigen::Vector2d& robot : right_of_way_)
+  for (const Eigen::Vector2d& robot : with_right_of_way_)
     if (DistanceToPolyline(yield_ahead_, robot) <= options_.yield_radius_m) return true;
   return false;
 }
@@ -336,6 +367,13 @@ void Navigation::findRefuge(double now_s, const Pose2D& pose, const Costmap& cos
       if ((p - pose.translation()).norm() > 2.0 * options_.yield_search_m) break;
     }
     their_ways.push_back(std::move(near));
+  }
+  // One stuck in this robot's way (its target unknown here) comes this way once it is free: past
+  // the robot, straight on (a refuge behind the robot on its line would be in the way again).
+  for (const Eigen::Vector2d& robot : yield_to_) {
+    const Eigen::Vector2d on = pose.translation() - robot;
+    if (on.norm() < 1e-6) continue;
+    their_ways.push_back({robot, pose.translation(), pose.translation() + options_.yield_search_m * on.normalized()});
   }
   const std::vector<uint16_t> penalty =
       planner_.carvedPenalty(costmap, pose.translation(), other_robots, plan_around_);
@@ -501,6 +539,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
   if (!active_) return step;
   if (!pose.isFinite()) return abort("robot pose is not finite");
   last_update_s_ = now_s;
+  if (!yield_to_.empty()) followYieldTo(other_robots);
 
   if (departure_pending_ && !turn_on_the_spot_) {  // turning on the spot is not leaving
     if (!departure_since_s_) departure_since_s_ = now_s;
@@ -614,10 +653,17 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     return step;
   }
 
+  // Teammates (without right of way) yielding, but in the way all through the last wait.
+  std::vector<Eigen::Vector2d> stuck_ahead;
+  if (!gave_right_of_way_ && !waited_for_.empty() && now_s - last_progress_s_ > options_.progress_timeout_s)
+    for (const Eigen::Vector2d& robot : teammatesAhead(pose, other_robots, options_.yield_radius_m))
+      if (AnyWithin(waited_for_, robot, kStillM) && AnyWithin(yielding_teammates_, robot, kSameRobotM))
+        stuck_ahead.push_back(robot);
   if (out.remaining_m < best_remaining_m_ - options_.min_progress_m) {
     best_remaining_m_ = out.remaining_m;
     last_progress_s_ = now_s;
     progress_position_ = pose.translation();
+    waited_for_.clear();
   } else if (now_s - last_progress_s_ > options_.yield_after_s && yields_ < options_.max_yields &&
              rightOfWayAhead(pose)) {
     ++yields_;
@@ -625,6 +671,19 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     step.path_changed = true;  // the way to the refuge
     step.status = NavigationStatus::kRecovering;
     step.reason = "yielding to a teammate";
+    return step;
+  } else if (!stuck_ahead.empty() && !rightOfWayAhead(pose)) {
+    // Stuck in this robot's way, yielding to it (navigator_door in CI: one askew in the door
+    // could neither turn nor back out; this one waited 0.8 m in front of it until both aborted):
+    // this robot gets out of its way instead.
+    gave_right_of_way_ = true;
+    yield_to_ = std::move(stuck_ahead);
+    joinRightOfWay();
+    ++yields_;
+    startYield(now_s, pose, costmap, other_robots);
+    step.path_changed = true;
+    step.status = NavigationStatus::kRecovering;
+    step.reason = "yielding to a teammate stuck in the way (it yields to this robot)";
     return step;
   } else if (now_s - last_progress_s_ > options_.progress_timeout_s && waits_ < options_.max_yields &&
              teammateAhead(pose, other_robots) && !rightOfWayAhead(pose)) {
@@ -635,6 +694,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     // the door waited for each other three times 15 s).
     ++waits_;
     last_progress_s_ = now_s;
+    waited_for_ = teammatesAhead(pose, other_robots, options_.yield_radius_m);
     step.reason = "waiting for a teammate ahead";
   } else if (now_s - last_progress_s_ > options_.progress_timeout_s) {
     std::ostringstream why;

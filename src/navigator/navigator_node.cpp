@@ -230,8 +230,9 @@ class NavigatorNode {
   // recently and on the move, where one not heard from yet counts at its start pose (at start-up
   // the states arrive after the first goals): the ones that go before it, i.e. leave the start
   // before it (DepartureOrder of the starts; without starts, the lower ids) and have right of
-  // way, with their targets; the ones its plans go around (right of way, still at their starts,
-  // or standing still for stationary_teammate_s: none of them gets out of its way).
+  // way unless they waive it, with their targets; the ones its plans go around (right of
+  // way, still at their starts, or standing still for stationary_teammate_s: none of them gets
+  // out of its way).
   //
   // One order for leaving and for right of way: with right of way by id, robot 0 packed at the
   // back of the start group (the hospital's 2 x 2 + 1 block in a 2 m corridor) had the others,
@@ -254,11 +255,13 @@ class NavigatorNode {
       if (Parked(state) || std::abs(now_s - state.stamp_s) > options_.team_state_timeout_s) continue;
       const Eigen::Vector2d p = state.pose.translation();
       const bool first = goes_first(id);
-      if (first) {
+      // One that yields to a teammate stuck in its way waives its right of way meanwhile: the
+      // stuck one, yielding to it until then, goes.
+      if (first && !state.waives_right_of_way) {
         robots.push_back(p);
         targets.push_back(state.has_target ? state.target : Eigen::Vector2d::Constant(std::nan("")));
-        depart_first.push_back(p);
       }
+      if (first) depart_first.push_back(p);
       const bool stationary = options_.stationary_teammate_s > 0.0 &&
                               stillness_.stillFor(id, now_s) >= options_.stationary_teammate_s;
       if (first || at_start(id, p) || stationary) plan_around.push_back(p);
@@ -270,6 +273,8 @@ class NavigatorNode {
       if (goes_first(id)) depart_first.push_back(start);
     }
     navigation_.setRightOfWay(std::move(robots), std::move(targets));
+    navigation_.setYieldingTeammates(
+        TeammatePositions(now_s, [](int, const TeamMemberState& s) { return !Parked(s) && s.yielding; }));
     navigation_.setPlanAround(std::move(plan_around));
     navigation_.setDepartFirst(std::move(depart_first));
   }
@@ -698,6 +703,8 @@ class NavigatorNode {
     state.pose.theta = pose_->theta;
     state.status = status_;
     state.reason = status_reason_;
+    state.yielding = navigation_.yielding();
+    state.waives_right_of_way = navigation_.waivesRightOfWay();
     std::optional<Eigen::Vector2d> target;
     if (mode_ == Mode::kExploring && exploration_) target = exploration_->currentTarget();
     else if (navigation_.active()) target = navigation_.plannedGoal();

@@ -47,6 +47,12 @@ struct NavigationOptions {
   // progress for progress_timeout_s with any teammate on its way ahead within yield_radius_m is queued, not
   // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin; not
   // for one with right of way (after max_yields, it is waiting for this robot to clear the way).
+  // A teammate without right of way that yields (setYieldingTeammates), but stood still in the
+  // way (within 0.3 m of where it was) for a whole wait, is stuck there (askew in a door, with
+  // nowhere to go) waiting for this robot, which waits for it: this robot then yields to it, once
+  // per goal, and gives it right of way for the rest of the goal (waivesRightOfWay() while it
+  // yields, so that the stuck one stops yielding to it). A queue that does not move is no such
+  // deadlock: the one ahead is not yielding.
   double yield_after_s = 3.0;
   double yield_radius_m = 2.0;
   double yield_clearance_m = 1.5;
@@ -161,8 +167,16 @@ class Navigation {
   void setRightOfWay(std::vector<Eigen::Vector2d> robots, std::vector<Eigen::Vector2d> targets = {}) {
     right_of_way_ = std::move(robots);
     right_of_way_targets_ = std::move(targets);
+    joinRightOfWay();
   }
   bool yielding() const { return yield_start_s_.has_value(); }
+  // The positions (map frame) of the teammates that are yielding (RobotState::yielding), for the
+  // following update() calls.
+  void setYieldingTeammates(std::vector<Eigen::Vector2d> robots) { yielding_teammates_ = std::move(robots); }
+  // Yielding to a teammate stuck in its way, which has no right of way over it: the teammates
+  // should ignore this robot's right of way meanwhile (RobotState::waives_right_of_way), or the
+  // stuck one goes on yielding to it.
+  bool waivesRightOfWay() const { return yielding() && !yield_to_.empty(); }
   // The positions (map frame) of the teammates that will not get out of this robot's way (those
   // with right of way, those still waiting to leave their starts): plans go around them where
   // there is room (PlannerOptions::teammate_penalty). Teammates that give way to this robot are
@@ -198,6 +212,15 @@ class Navigation {
   bool narrowAt(const Costmap& costmap, const Eigen::Vector2d& p) const;
   // Whether a teammate with right of way is within `radius` of `position`.
   bool rightOfWayWithin(const Eigen::Vector2d& position, double radius) const;
+  // Those of `robots` within `radius`, in front, and within team_clearance_radius_m of the way
+  // ahead (the next `radius` of the path).
+  std::vector<Eigen::Vector2d> teammatesAhead(const Pose2D& pose, const std::vector<Eigen::Vector2d>& robots,
+                                              double radius) const;
+  // The teammates this robot yields to without their right of way (yield_to_), followed to
+  // their positions in `other_robots` (lost ones are dropped).
+  void followYieldTo(const std::vector<Eigen::Vector2d>& other_robots);
+  // with_right_of_way_ = right_of_way_ followed by yield_to_.
+  void joinRightOfWay();
   // The robot's position and the path from the segment it follows, until length_m of it.
   std::vector<Eigen::Vector2d> wayAhead(const Pose2D& pose, double length_m) const;
   // Whether a teammate with right of way is within yield_radius_m and on the way ahead.
@@ -250,6 +273,13 @@ class Navigation {
   size_t followed_segment_ = 0;
   std::vector<Eigen::Vector2d> right_of_way_;
   std::vector<Eigen::Vector2d> right_of_way_targets_;
+  // Teammates without right of way that this robot yields to all the same (stuck in its way),
+  // and right_of_way_ followed by them: whom the yield rules give way to.
+  std::vector<Eigen::Vector2d> yield_to_;
+  std::vector<Eigen::Vector2d> with_right_of_way_;
+  bool gave_right_of_way_ = false;             // once per goal
+  std::vector<Eigen::Vector2d> waited_for_;    // the teammates ahead at the last wait
+  std::vector<Eigen::Vector2d> yielding_teammates_;
   std::optional<double> yield_start_s_;
   std::vector<Eigen::Vector2d> yield_ahead_;  // the way ahead when the yield started
   double yield_best_remaining_m_ = 0.0;       // the least distance left to the refuge so far

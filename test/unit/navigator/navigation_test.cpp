@@ -759,6 +759,91 @@ TEST_F(NavigationTest, OnlyYieldsThatTimedOutCountAgainstMaxYields) {
   EXPECT_FALSE(yields_within(&nav, &now, options_.yield_after_s + 1.0));
 }
 
+// A teammate without right of way that yields but stands still in the way for a whole wait (in
+// CI: askew in the door, yielding to this robot, it could neither turn nor back out) is stuck:
+// this robot then yields to it, waiving its right of way while it does, drives off the way and
+// lets it pass. One that moved meanwhile, or one that is not yielding (a queue), is waited for
+// again.
+TEST_F(NavigationTest, YieldsToATeammateStuckInItsWay) {
+  const Costmap costmap = BuildCostmap(grid_, CostmapOptions{});
+  NavigationGoal goal;
+  goal.position = {8.0, 1.5};
+  const Pose2D held{3.8, 1.5, 0.0};  // 1.2 m before the teammate, blocked by it
+  const Eigen::Vector2d in_door(5.0, 1.5);
+  // Updates with the robot held and the teammate at `teammate(now)` until the robot yields or
+  // `until_s`; returns when it yielded (-1: never) and counts the waits.
+  const auto yields_at = [&](Navigation* nav, double* now, double until_s, int* waits, auto teammate) {
+    for (; *now < until_s; *now += kDt) {
+      const NavigationStep step = nav->update(*now, held, costmap, false, {teammate(*now)});
+      *waits += step.reason == "waiting for a teammate ahead";
+      if (nav->yielding()) {
+        EXPECT_NE(step.reason.find("stuck in the way"), std::string::npos) << step.reason;
+        return *now;
+      }
+    }
+    return -1.0;
+  };
+  {
+    Navigation nav(options_);
+    double now = 0.0;
+    ASSERT_TRUE(nav.start(goal, costmap, held, {}, now).ok());
+    nav.setYieldingTeammates({in_door});
+    int waits = 0;
+    const double at = yields_at(&nav, &now, 3.0 * options_.progress_timeout_s, &waits,
+                                [&](double) { return in_door; });
+    EXPECT_EQ(waits, 1);
+    EXPECT_NEAR(at, 2.0 * options_.progress_timeout_s, 1.0);
+    EXPECT_TRUE(nav.waivesRightOfWay());
+    // It drives off the teammate's way and waits there while the teammate stays.
+    Unicycle robot;
+    robot.pose = held;
+    for (const double end = now + 20.0; now < end; now += kDt) {
+      const NavigationStep step = nav.update(now, robot.pose, costmap, false, {in_door});
+      ASSERT_EQ(step.status, NavigationStatus::kRecovering) << step.reason;
+      robot.step(step.command, kDt);
+    }
+    EXPECT_GE((robot.pose.translation() - in_door).norm(), options_.yield_clearance_m - 0.3);
+    EXPECT_GT(std::abs(robot.pose.y - 1.5), 0.6);  // off the way through the door
+    // The teammate, yielding no more, comes out of the door and goes on past the robot, to the
+    // left room's far end.
+    nav.setYieldingTeammates({});
+    Eigen::Vector2d teammate = in_door;
+    for (; teammate.x() > 0.8; now += kDt) {
+      teammate.x() -= 0.05;
+      nav.update(now, robot.pose, costmap, false, {teammate});
+    }
+    EXPECT_FALSE(nav.yielding());
+    EXPECT_FALSE(nav.waivesRightOfWay());
+    const NavigationStep end = Drive(&nav, &robot, costmap, now + 120.0);
+    EXPECT_EQ(end.status, NavigationStatus::kSucceeded) << end.reason;
+  }
+  {
+    // The yielding teammate moved 0.4 m on during the wait: not stuck.
+    Navigation nav(options_);
+    double now = 0.0;
+    ASSERT_TRUE(nav.start(goal, costmap, held, {}, now).ok());
+    int waits = 0;
+    const double at = yields_at(&nav, &now, 2.5 * options_.progress_timeout_s, &waits, [&](double t) {
+      const Eigen::Vector2d p = t < 1.5 * options_.progress_timeout_s ? in_door : Eigen::Vector2d(in_door.x() + 0.4, 1.5);
+      nav.setYieldingTeammates({p});
+      return p;
+    });
+    EXPECT_EQ(at, -1.0);
+    EXPECT_EQ(waits, 2);
+    EXPECT_FALSE(nav.waivesRightOfWay());
+  }
+  {
+    // One that stands still but is not yielding (the head of a queue): waited for.
+    Navigation nav(options_);
+    double now = 0.0;
+    ASSERT_TRUE(nav.start(goal, costmap, held, {}, now).ok());
+    int waits = 0;
+    EXPECT_EQ(yields_at(&nav, &now, 2.5 * options_.progress_timeout_s, &waits, [&](double) { return in_door; }),
+              -1.0);
+    EXPECT_EQ(waits, 2);
+  }
+}
+
 // From the outside in: in a corner triangle (the test worlds' starts) the robot in the corner,
 // boxed in by the two others, goes last; in a row the middle one; apart, by id.
 TEST(DepartureOrder, TheLeastCrowdedLeavesFirst) {

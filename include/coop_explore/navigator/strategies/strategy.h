@@ -43,6 +43,8 @@ struct TeamMemberState {
   Eigen::Vector2d target = Eigen::Vector2d::Zero();
   double stamp_s = 0.0;
   uint8_t status = robot_status::kIdle;
+  bool yielding = false;             // RobotState::yielding
+  bool waives_right_of_way = false;  // RobotState::waives_right_of_way
 };
 
 // What a strategy needs precomputed beyond the own wave and the frontiers (BuildStrategyInput
