@@ -129,8 +129,10 @@ namespace {
 constexpr double kBackOffClearanceM = 1.3;
 // Positions of one teammate from two lists (its state's pose in both) are this close.
 constexpr double kSameRobotM = 0.05;
-// A teammate that stayed this close to where it was stood still (as StillnessTracker's default).
-constexpr double kStillM = 0.3;
+// A yielding teammate that stayed this close to where it was is stuck: one askew in a door moved
+// up to 0.4 m to and fro in 15 s trying to get out (navigator_door in CI), one on its way moves
+// metres.
+constexpr double kStillM = 0.5;
 
 bool AnyWithin(const std::vector<Eigen::Vector2d>& robots, const Eigen::Vector2d& position, double radius) {
   for (const Eigen::Vector2d& robot : robots)
@@ -663,7 +665,9 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     best_remaining_m_ = out.remaining_m;
     last_progress_s_ = now_s;
     progress_position_ = pose.translation();
-    waited_for_.clear();
+    // Not for a shorter plan alone: a replan around the stuck one and back shortens the path
+    // without a move (navigator_door in CI: the swap never came).
+    if ((pose.translation() - waited_at_).norm() > options_.min_progress_m) waited_for_.clear();
   } else if (now_s - last_progress_s_ > options_.yield_after_s && yields_ < options_.max_yields &&
              rightOfWayAhead(pose)) {
     ++yields_;
@@ -695,6 +699,7 @@ NavigationStep Navigation::update(double now_s, const Pose2D& pose, const Costma
     ++waits_;
     last_progress_s_ = now_s;
     waited_for_ = teammatesAhead(pose, other_robots, options_.yield_radius_m);
+    waited_at_ = pose.translation();
     step.reason = "waiting for a teammate ahead";
   } else if (now_s - last_progress_s_ > options_.progress_timeout_s) {
     std::ostringstream why;

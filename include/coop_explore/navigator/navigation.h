@@ -48,7 +48,7 @@ struct NavigationOptions {
   // stuck: the progress clock restarts (max_yields times per goal) before recoveries begin; not
   // for one with right of way (after max_yields, it is waiting for this robot to clear the way).
   // A teammate without right of way that yields (setYieldingTeammates), but stood still in the
-  // way (within 0.3 m of where it was) for a whole wait, is stuck there (askew in a door, with
+  // way (within 0.5 m of where it was) for a whole wait, is stuck there (askew in a door, with
   // nowhere to go) waiting for this robot, which waits for it: this robot then yields to it, once
   // per goal, and gives it right of way for the rest of the goal (waivesRightOfWay() while it
   // yields, so that the stuck one stops yielding to it). A queue that does not move is no such
@@ -278,7 +278,8 @@ class Navigation {
   std::vector<Eigen::Vector2d> yield_to_;
   std::vector<Eigen::Vector2d> with_right_of_way_;
   bool gave_right_of_way_ = false;             // once per goal
-  std::vector<Eigen::Vector2d> waited_for_;    // the teammates ahead at the last wait
+  std::vector<Eigen::Vector2d> waited_for_;    // the teammates ahead at the last wait ...
+  Eigen::Vector2d waited_at_ = Eigen::Vector2d::Zero();  // ... and where the robot was
   std::vector<Eigen::Vector2d> yielding_teammates_;
   std::optional<double> yield_start_s_;
   std::vector<Eigen::Vector2d> yield_ahead_;  // the way ahead when the yield started

@@ -818,13 +818,13 @@ TEST_F(NavigationTest, YieldsToATeammateStuckInItsWay) {
     EXPECT_EQ(end.status, NavigationStatus::kSucceeded) << end.reason;
   }
   {
-    // The yielding teammate moved 0.4 m on during the wait: not stuck.
+    // The yielding teammate moved 0.6 m on during the wait: not stuck.
     Navigation nav(options_);
     double now = 0.0;
     ASSERT_TRUE(nav.start(goal, costmap, held, {}, now).ok());
     int waits = 0;
     const double at = yields_at(&nav, &now, 2.5 * options_.progress_timeout_s, &waits, [&](double t) {
-      const Eigen::Vector2d p = t < 1.5 * options_.progress_timeout_s ? in_door : Eigen::Vector2d(in_door.x() + 0.4, 1.5);
+      const Eigen::Vector2d p = t < 1.5 * options_.progress_timeout_s ? in_door : Eigen::Vector2d(in_door.x() + 0.6, 1.5);
       nav.setYieldingTeammates({p});
       return p;
     });
