@@ -232,13 +232,13 @@ class NavigatorNode {
   // before it (DepartureOrder of the starts; without starts, the lower ids) and have right of
   // way unless they waive it, with their targets; the ones its plans go around (right of
   // way, still at their starts, or standing still for stationary_teammate_s: none of them gets
-  // out of its way).
+  // out of its way); the ones yielding.
   //
   // One order for leaving and for right of way: with right of way by id, robot 0 packed at the
   // back of the start group (the hospital's 2 x 2 + 1 block in a 2 m corridor) had the others,
   // ahead of it and holding for each other, yield to it with nowhere to go.
   void SetTeamForNavigation(double now_s) {
-    std::vector<Eigen::Vector2d> robots, targets, plan_around, depart_first;
+    std::vector<Eigen::Vector2d> robots, targets, plan_around, depart_first, yielding;
     constexpr double kAtStartM = 0.3;
     const std::vector<int>& rank = config_.departure_rank;
     const size_t self = static_cast<size_t>(config_.robot_id);
@@ -262,6 +262,7 @@ class NavigatorNode {
         targets.push_back(state.has_target ? state.target : Eigen::Vector2d::Constant(std::nan("")));
       }
       if (first) depart_first.push_back(p);
+      if (state.yielding) yielding.push_back(p);
       const bool stationary = options_.stationary_teammate_s > 0.0 &&
                               stillness_.stillFor(id, now_s) >= options_.stationary_teammate_s;
       if (first || at_start(id, p) || stationary) plan_around.push_back(p);
@@ -273,8 +274,7 @@ class NavigatorNode {
       if (goes_first(id)) depart_first.push_back(start);
     }
     navigation_.setRightOfWay(std::move(robots), std::move(targets));
-    navigation_.setYieldingTeammates(
-        TeammatePositions(now_s, [](int, const TeamMemberState& s) { return !Parked(s) && s.yielding; }));
+    navigation_.setYieldingTeammates(std::move(yielding));
     navigation_.setPlanAround(std::move(plan_around));
     navigation_.setDepartFirst(std::move(depart_first));
   }
