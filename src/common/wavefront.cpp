@@ -173,8 +173,10 @@ void Wavefront::run(const std::vector<WavefrontSource>& sources, const Wavefront
       std::sort(bounds_.begin(), bounds_.end());
     }
     stop_at_once_ = !options.settle_cells.empty() && settle_remaining_ == 0;
-    const bool towards_goal = options.goal_cell >= 0 && static_cast<size_t>(options.goal_cell) < n &&
-                              starts_.size() == 1;
+    const bool towards_goal =
+        starts_.size() == 1 &&
+        ((options.goal_cell >= 0 && static_cast<size_t>(options.goal_cell) < n) ||
+         (options.goal_cell < 0 && !options.goal_box.empty() && !options.settle_cells.empty()));
     if (towards_goal)
       options.record_parents ? run<false, true, true>(options, result) : run<false, false, true>(options, result);
     else if (multi)
@@ -332,9 +334,19 @@ void Wavefront::run(const WavefrontOptions& options, WavefrontResult* result) {
   const int width = geometry_.width;
   constexpr uint32_t kBucketWidth = kGoal ? kGoalBucket : kStraightStep;
   constexpr size_t kMask = kGoal ? kGoalRingMask : kRingMask;
-  const int goal_x = kGoal ? options.goal_cell % width : 0, goal_y = kGoal ? options.goal_cell / width : 0;
-  const auto heuristic = [goal_x, goal_y](int x, int y) -> uint32_t {
-    const uint32_t dx = static_cast<uint32_t>(std::abs(x - goal_x)), dy = static_cast<uint32_t>(std::abs(y - goal_y));
+  // The goal as a box (goal_cell: a box of one cell); the heuristic's offsets are those to the
+  // box's nearest cell, which change by at most one per step as those to a cell do.
+  WavefrontOptions::CellBox box = options.goal_box;
+  if (kGoal && options.goal_cell >= 0)
+    box = {options.goal_cell % width, options.goal_cell / width, options.goal_cell % width,
+           options.goal_cell / width};
+  const auto heuristic = [box](int x, int y) -> uint32_t {
+    const uint32_t dx = static_cast<uint32_t>(x < box.min_x   ? box.min_x - x
+                                              : x > box.max_x ? x - box.max_x
+                                                              : 0);
+    const uint32_t dy = static_cast<uint32_t>(y < box.min_y   ? box.min_y - y
+                                              : y > box.max_y ? y - box.max_y
+                                                              : 0);
     return dx > dy ? kGoalMajorWeight * dx + kGoalMinorWeight * dy : kGoalMajorWeight * dy + kGoalMinorWeight * dx;
   };
   uint32_t* const cost = result->cost.data();

@@ -226,8 +226,9 @@ int main() {
                   Median(total_ms), Median(cpu_ms));
       if (!full_cpu_ms.empty())
         std::printf("\"full_waves_total_cpu_ms\": %.1f, ", Median(full_cpu_ms));
-      std::printf("\"decision\": \"%s\", \"target_cell\": %d}",
-                  kKinds[static_cast<int>(decision.kind)], decision.target_cell);
+      std::printf("\"decision\": \"%s\", \"target_cell\": %d, \"reason\": \"%s\"}",
+                  kKinds[static_cast<int>(decision.kind)], decision.target_cell,
+                  decision.reason.c_str());
       first = false;
     }
     std::printf("]}");

@@ -64,6 +64,16 @@ struct WavefrontOptions {
   // settles every reachable cell, as without it. With it, stop_cell and record_order are
   // ignored and settle_bounds and stop_before never consulted (their bounds are on the cost).
   int goal_cell = -1;
+  // A* towards a region (goal_cell -1, one source only, settle_cells not empty; else ignored):
+  // as towards goal_cell, with the octile distance to the nearest cell of this box, and the wave
+  // stops once every settle cell is settled (each with its exact cost). For several cells at
+  // once that lie in or near the box: a wave from a teammate's target to the frontier cells a
+  // strategy still needs settles little beyond the ellipse between the two.
+  struct CellBox {
+    int min_x = 0, min_y = 0, max_x = -1, max_y = -1;  // cell coordinates, inclusive
+    bool empty() const { return max_x < min_x || max_y < min_y; }
+  };
+  CellBox goal_box;
   // Stop once every one of these cells is settled (cells outside the grid or never reached do not
   // hold the wave up: it then ends as without them). Empty: no such stop.
   std::vector<int> settle_cells;

@@ -1,6 +1,7 @@
 #include "coop_explore/navigator/strategies/builtin_strategies.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
 
@@ -79,12 +80,14 @@ StrategyDecision DecideMultiWave(const StrategyInput& in, bool wait_in_lock) {
 }
 
 // Selection of the utility strategies: the greatest utility - weight * travel (ties: nearer,
-// then flattened order).
+// then flattened order), among the cells `candidates` flags (empty: all).
 StrategyDecision DecideUtility(const StrategyInput& in, const std::vector<double>& utility,
-                               double weight_per_m, const char* reason) {
+                               double weight_per_m, const char* reason,
+                               const std::vector<uint8_t>& candidates = {}) {
   int best = -1;
   double best_score = -std::numeric_limits<double>::infinity();
   for (int j = 0; j < in.frontier_cell_count; ++j) {
+    if (!candidates.empty() && !candidates[static_cast<size_t>(j)]) continue;
     const double score = utility[j] - weight_per_m * in.costToMetres(in.own_cost[j]);
     if (best < 0 || score > best_score ||
         (score == best_score && in.own_cost[j] < in.own_cost[best])) {
@@ -112,6 +115,7 @@ StrategyDecision MultiWaveWaitStrategy::decide(const StrategyInput& in) {
 }
 
 std::vector<int> MinPosRanks(const StrategyInput& in) {
+  if (!in.frontier_ranks.empty()) return in.frontier_ranks;
   std::vector<int> ranks(in.frontiers.size(), 0);
   for (size_t f = 0; f < in.frontiers.size(); ++f) {
     const Frontier& frontier = in.frontiers[f];
@@ -169,6 +173,48 @@ std::vector<double> GlobalUtilities(const StrategyInput& in, const StrategyOptio
   return utility;
 }
 
+std::vector<uint8_t> GlobalUtilityCandidates(const StrategyInput& in,
+                                             const StrategyOptions& options) {
+  const size_t n = static_cast<size_t>(in.frontier_cell_count);
+  std::vector<uint8_t> candidates(n, 1);
+  if (in.costmap == nullptr || n == 0) return candidates;
+  const GridGeometry& g = in.costmap->geometry;
+  std::vector<double> most(n), least(n);
+  double best_least = -std::numeric_limits<double>::infinity();
+  for (size_t j = 0; j < n; ++j) {
+    const int cell = in.cellAt(static_cast<int>(j));
+    most[j] = options.initial_utility -
+              options.travel_cost_weight_per_m * in.costToMetres(in.own_cost[j]);
+    least[j] = most[j];
+    for (const int target : in.target_start_cells) {
+      if (target < 0) continue;
+      const uint32_t dx = static_cast<uint32_t>(std::abs(g.cellX(cell) - g.cellX(target)));
+      const uint32_t dy = static_cast<uint32_t>(std::abs(g.cellY(cell) - g.cellY(target)));
+      // The octile distance in cost units: no path between the two costs less.
+      const uint32_t octile =
+          kStraightStep * std::max(dx, dy) + (kDiagonalStep - kStraightStep) * std::min(dx, dy);
+      const double ratio = in.costToMetres(octile) / options.global_utility_scale_m;
+      least[j] -= options.utility_reduction / (1.0 + ratio * ratio);
+    }
+    best_least = std::max(best_least, least[j]);
+  }
+  // A margin for the rounding of the scores (they are sums of doubles).
+  const double margin = 1e-9 * (1.0 + std::abs(best_least));
+  for (size_t j = 0; j < n; ++j) candidates[j] = most[j] >= best_least - margin;
+  return candidates;
+}
+
+StrategyNeeds GlobalUtilityStrategy::needs() const {
+  StrategyNeeds needs;
+  needs.target_waves = true;
+  needs.until_decided = true;
+  const StrategyOptions options = options_;
+  needs.target_cells = [options](const StrategyInput& in) {
+    return GlobalUtilityCandidates(in, options);
+  };
+  return needs;
+}
+
 StrategyDecision LocalUtilityStrategy::decide(const StrategyInput& in) {
   StrategyDecision trivial;
   if (TrivialDecision(in, &trivial)) return trivial;
@@ -180,7 +226,7 @@ StrategyDecision GlobalUtilityStrategy::decide(const StrategyInput& in) {
   StrategyDecision trivial;
   if (TrivialDecision(in, &trivial)) return trivial;
   return DecideUtility(in, GlobalUtilities(in, options_), options_.travel_cost_weight_per_m,
-                       "greatest global utility minus travel cost");
+                       "greatest global utility minus travel cost", in.target_cost_cells);
 }
 
 const std::vector<std::string>& BuiltinStrategyNames() {

@@ -84,6 +84,66 @@ WavefrontSource ClaimSource(int cell, int member_id, int robot_id) {
   return {cell, member_id, member_id > robot_id ? 1u : 0u};
 }
 
+// MinPos's rank of every frontier (needs.until_decided, no frontier of rank 0 found).
+// A member is closer than this robot to a frontier when it is closer to some cell of this robot's
+// least-cost path to the frontier's closest cell: from there on it can follow that path, which
+// costs it what it costs this robot. A small wave from each member (out to a little beyond this
+// robot) finds such cells for a team that stands together, as at the start; only for the frontiers
+// it settles nothing about does a member need its wave up to the frontiers' travel costs.
+// Sets in->frontier_ranks and counts the waves of the second kind in in->full_team_waves.
+void RankFrontiers(const std::vector<int>& team_cells, uint32_t bound,
+                   const std::vector<uint32_t>& cell_bounds, StrategyWorkspace* ws,
+                   StrategyInput* out) {
+  const StrategyInput& in = *out;
+  constexpr uint32_t kNearCap = 100 * kStraightStep;    // 5 m at 0.05 m cells
+  constexpr uint32_t kNearMargin = 20 * kStraightStep;  // 1 m
+  const WavefrontResult& own = ws->own;
+  WavefrontResult& other = ws->other;
+  std::vector<std::vector<int>> paths;
+  paths.reserve(in.frontiers.size());
+  for (const Frontier& f : in.frontiers) paths.push_back(ws->wavefront.pathTo(own, f.closest_cell));
+  std::vector<int> ranks(in.frontiers.size(), 0);
+  for (size_t i = 0; i < in.team.size(); ++i) {
+    if (team_cells[i] < 0) continue;
+    const int id = in.team[i].robot_id;
+    const uint32_t to_member = own.cost[static_cast<size_t>(team_cells[i])];
+    Wave(&ws->wavefront, {{team_cells[i], id, 0}}, {}, std::min(to_member, kNearCap) + kNearMargin,
+         &other);
+    std::vector<uint8_t> closer(in.frontiers.size(), 0);
+    std::vector<int> open_cells;  // of the frontiers the near wave does not decide
+    std::vector<uint32_t> open_bounds;
+    uint32_t open_bound = 0;
+    for (size_t f = 0; f < in.frontiers.size(); ++f) {
+      for (const int q : paths[f]) {
+        const uint32_t theirs = other.cost[static_cast<size_t>(q)];
+        if (theirs != kUnreached &&
+            CloserThanThisRobot(theirs, id, own.cost[static_cast<size_t>(q)], in.robot_id)) {
+          closer[f] = 1;
+          break;
+        }
+      }
+      if (closer[f]) continue;
+      const Frontier& frontier = in.frontiers[f];
+      for (size_t k = 0; k < frontier.cells.size(); ++k) {
+        open_cells.push_back(frontier.cells[k]);
+        open_bounds.push_back(cell_bounds[static_cast<size_t>(frontier.first) + k]);
+      }
+      open_bound = std::max(open_bound, frontier.travel_cost);
+    }
+    if (!open_cells.empty()) {
+      ++out->full_team_waves;
+      Wave(&ws->wavefront, {{team_cells[i], id, 0}}, open_cells, std::min(open_bound, bound),
+           &other, false, open_bounds);
+      for (size_t f = 0; f < in.frontiers.size(); ++f)
+        for (size_t k = 0; k < in.frontiers[f].cells.size() && !closer[f]; ++k)
+          closer[f] = CloserThanThisRobot(other.cost[static_cast<size_t>(in.frontiers[f].cells[k])],
+                                          id, in.frontiers[f].travel_cost, in.robot_id);
+    }
+    for (size_t f = 0; f < ranks.size(); ++f) ranks[f] += closer[f];
+  }
+  out->frontier_ranks = std::move(ranks);
+}
+
 }  // namespace
 
 int StrategyInput::cellAt(int flat_index) const {
@@ -294,41 +354,72 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       }
       if (next < in.frontiers.size()) in.rank_zero_frontier = static_cast<int>(next);
     }
-    for (size_t i = 0; i < team.size() && in.rank_zero_frontier < 0; ++i) {
-      if (team_cells[i] < 0) {
-        in.team_cost.push_back(unreached);
-        continue;
+    if (needs.until_decided && in.rank_zero_frontier < 0) {
+      RankFrontiers(team_cells, bound, cell_bounds, &ws, &in);
+    } else {
+      for (size_t i = 0; i < team.size() && in.rank_zero_frontier < 0; ++i) {
+        if (team_cells[i] < 0) {
+          in.team_cost.push_back(unreached);
+          continue;
+        }
+        Wave(&ws.wavefront, {{team_cells[i], team[i].robot_id, 0}}, frontier_cells, bound, &other,
+             false, cell_bounds);
+        in.team_cost.push_back(AtFrontierCells(in, other.cost));
+        ++in.full_team_waves;
       }
-      Wave(&ws.wavefront, {{team_cells[i], team[i].robot_id, 0}}, frontier_cells, bound, &other,
-           false, cell_bounds);
-      in.team_cost.push_back(AtFrontierCells(in, other.cost));
     }
     if (needs.until_decided) {
       // Some frontier with no member closer than this robot?
-      bool rank_zero = in.rank_zero_frontier >= 0;
-      if (!rank_zero) {
-        const std::vector<int> ranks = MinPosRanks(in);
-        rank_zero = std::find(ranks.begin(), ranks.end(), 0) != ranks.end();
-      }
+      const bool rank_zero = in.rank_zero_frontier >= 0 ||
+                             std::find(in.frontier_ranks.begin(), in.frontier_ranks.end(), 0) !=
+                                 in.frontier_ranks.end();
       ws.team_was_closer_everywhere = !rank_zero;
     }
   }
   if (needs.target_waves) {
-    std::vector<int> target_cells;  // one wave per distinct target cell
-    for (const TeamMemberState& member : team) {
-      const int cell = member.has_target
-                           ? SnapToPassable(costmap, member.target, options.snap_radius_m)
-                           : -1;
+    for (const TeamMemberState& member : team)
+      in.target_start_cells.push_back(
+          member.has_target ? SnapToPassable(costmap, member.target, options.snap_radius_m) : -1);
+    // The cells the strategy needs target costs at (all, unless it says fewer): each target wave
+    // stops once it has settled them, heading for their bounding box.
+    std::vector<int> settle = frontier_cells;
+    WavefrontOptions wave;
+    wave.record_parents = false;
+    wave.record_order = false;
+    wave.record_labels = false;
+    if (needs.until_decided && needs.target_cells) {
+      in.target_cost_cells = needs.target_cells(in);
+      if (in.target_cost_cells.size() != frontier_cells.size()) in.target_cost_cells.clear();
+    }
+    if (!in.target_cost_cells.empty()) {
+      settle.clear();
+      const GridGeometry& g = costmap.geometry;
+      for (size_t j = 0; j < frontier_cells.size(); ++j) {
+        if (!in.target_cost_cells[j]) continue;
+        const int cell = frontier_cells[j];
+        settle.push_back(cell);
+        const int x = g.cellX(cell), y = g.cellY(cell);
+        if (wave.goal_box.empty()) wave.goal_box = {x, y, x, y};
+        wave.goal_box = {std::min(wave.goal_box.min_x, x), std::min(wave.goal_box.min_y, y),
+                         std::max(wave.goal_box.max_x, x), std::max(wave.goal_box.max_y, y)};
+      }
+    }
+    wave.settle_cells = settle;
+    for (size_t i = 0; i < team.size(); ++i) {
+      const int cell = in.target_start_cells[i];
       const size_t same = static_cast<size_t>(
-          std::find(target_cells.begin(), target_cells.end(), cell) - target_cells.begin());
-      target_cells.push_back(cell);
-      if (cell < 0) {
+          std::find(in.target_start_cells.begin(), in.target_start_cells.end(), cell) -
+          in.target_start_cells.begin());
+      if (cell < 0 || settle.empty()) {
         in.target_cost.push_back(unreached);
-      } else if (same + 1 < target_cells.size()) {  // two members share a target cell
+      } else if (same < i) {  // two members share a target cell: one wave
         in.target_cost.push_back(in.target_cost[same]);
       } else {
-        Wave(&ws.wavefront, {{cell, member.robot_id, 0}}, frontier_cells, kUnreached - 1, &other);
+        ws.wavefront.recompute({{cell, team[i].robot_id, 0}}, wave, &other);
         in.target_cost.push_back(AtFrontierCells(in, other.cost));
+        if (!in.target_cost_cells.empty())  // beyond the cells asked for: not computed
+          for (size_t j = 0; j < frontier_cells.size(); ++j)
+            if (!in.target_cost_cells[j]) in.target_cost.back()[j] = kUnreached;
       }
     }
   }

@@ -189,6 +189,22 @@ TEST(WavefrontReference, FullWaveMatchesTheReferenceExactly) {
   }
 }
 
+// A random grid and penalties, one source (labelled `label`) on a random cell, and the reference.
+struct OneSourceTrial {
+  GridGeometry g;
+  std::vector<uint16_t> penalty;
+  std::vector<WavefrontSource> sources;
+  Reference ref;
+};
+OneSourceTrial MakeOneSourceTrial(std::mt19937& rng, int label) {
+  OneSourceTrial t;
+  t.g = RandomGeometry(rng);
+  t.penalty = RandomPenalty(t.g, rng);
+  t.sources = {{std::uniform_int_distribution<int>(0, t.g.size() - 1)(rng), label, 0}};
+  t.ref = Dijkstra(t.g, t.penalty, t.sources);
+  return t;
+}
+
 // Towards a goal (A*): the goal's cost is the reference's, every cell settled has its exact
 // cost and a parent on a least-cost path from a settled cell, the path to the goal is a least-cost
 // path, and the path by the costs alone (pathTo) is the path by the parents; a goal it cannot
@@ -198,11 +214,9 @@ TEST(WavefrontReference, TowardsAGoalTheGoalsCostAndEverySettledCellAreExact) {
   Wavefront reused;
   int reached_goals = 0;
   for (int trial = 0; trial < 600; ++trial) {
-    const GridGeometry g = RandomGeometry(rng);
-    const std::vector<uint16_t> penalty = RandomPenalty(g, rng);
+    const OneSourceTrial t = MakeOneSourceTrial(rng, 7);
+    const auto& [g, penalty, sources, ref] = t;
     std::uniform_int_distribution<int> cell(0, g.size() - 1);
-    const std::vector<WavefrontSource> sources = {{cell(rng), 7, 0}};
-    const Reference ref = Dijkstra(g, penalty, sources);
     const int goal = cell(rng);
     const std::string what = "trial " + std::to_string(trial);
     reused.setGrid(g, penalty);
@@ -264,6 +278,67 @@ TEST(WavefrontReference, TowardsAGoalTheGoalsCostAndEverySettledCellAreExact) {
     const int settled = static_cast<int>(std::count_if(r.cost.begin(), r.cost.end(), [](uint32_t c) { return c != kUnreached; }));
     EXPECT_LT(settled, 400) << settled;
   }
+}
+
+// Towards a box of cells (A* with the distance to the box): every cell it settles has its exact
+// cost, every settle cell the wave can reach is settled, and on open ground it settles a band
+// between the source and the box, not the grid.
+TEST(WavefrontReference, TowardsABoxEverySettleCellAndEverySettledCellAreExact) {
+  std::mt19937 rng(29);
+  Wavefront reused;
+  int reached_all = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const OneSourceTrial t = MakeOneSourceTrial(rng, 4);
+    const auto& [g, penalty, sources, ref] = t;
+    // A box and up to 6 settle cells, most in it, one maybe outside.
+    WavefrontOptions options;
+    options.record_order = false;
+    std::uniform_int_distribution<int> x(0, g.width - 1), y(0, g.height - 1);
+    const int x0 = x(rng), x1 = x(rng), y0 = y(rng), y1 = y(rng);
+    options.goal_box = {std::min(x0, x1), std::min(y0, y1), std::max(x0, x1), std::max(y0, y1)};
+    const int count = 1 + static_cast<int>(rng() % 6);
+    for (int k = 0; k < count; ++k) {
+      const bool inside = k + 1 < count || rng() % 2 == 0;
+      const int cx = inside ? std::uniform_int_distribution<int>(options.goal_box.min_x,
+                                                                 options.goal_box.max_x)(rng)
+                            : x(rng);
+      const int cy = inside ? std::uniform_int_distribution<int>(options.goal_box.min_y,
+                                                                 options.goal_box.max_y)(rng)
+                            : y(rng);
+      options.settle_cells.push_back(g.index(cx, cy));
+    }
+    const std::string what = "trial " + std::to_string(trial);
+    reused.setGrid(g, penalty);
+    WavefrontResult r;
+    (trial % 2 ? reused.compute(sources, options, &r) : reused.recompute(sources, options, &r));
+    bool all = true;
+    for (const int c : options.settle_cells) {
+      ASSERT_EQ(r.cost[c], ref.cost[c]) << what << " settle cell " << c;
+      all = all && ref.cost[c] != kUnreached;
+    }
+    reached_all += all;
+    for (int i = 0; i < g.size(); ++i)
+      if (r.cost[i] != kUnreached) {
+        ASSERT_EQ(r.cost[i], ref.cost[i]) << what << " cell " << i;
+        ASSERT_EQ(r.parent[i] < 0, i == sources.front().cell) << what << " cell " << i;
+      }
+  }
+  EXPECT_GT(reached_all, 200);
+  // Open ground: a 5 x 5 box 40 cells away, its four corners to settle.
+  GridGeometry g;
+  g.width = g.height = 200;
+  g.resolution_m = 0.05;
+  const std::vector<uint16_t> open(static_cast<size_t>(g.size()), 0);
+  reused.setGrid(g, open);
+  WavefrontOptions options;
+  options.goal_box = {140, 98, 144, 102};
+  options.settle_cells = {g.index(140, 98), g.index(144, 98), g.index(140, 102), g.index(144, 102)};
+  WavefrontResult r;
+  reused.compute({{g.index(100, 100), 0, 0}}, options, &r);
+  EXPECT_EQ(r.cost[g.index(144, 102)], 42 * kStraightStep + 2 * kDiagonalStep);
+  const int settled = static_cast<int>(
+      std::count_if(r.cost.begin(), r.cost.end(), [](uint32_t c) { return c != kUnreached; }));
+  EXPECT_LT(settled, 800) << settled;
 }
 
 TEST(WavefrontReference, TiesGoToTheSourceListedFirst) {

@@ -73,19 +73,28 @@ class LocalUtilityStrategy : public BuiltinStrategy {
 // IV.D, global: utility(c) = initial_utility - sum over team targets t of
 // utility_reduction / (1 + (d_t(c) / global_utility_scale_m)^2), d_t = travel distance from t
 // (a wave from each shared target; unreached: no reduction); same selection as local.
+// The target waves run only until they have the cells that can still be the choice
+// (GlobalUtilityCandidates).
 class GlobalUtilityStrategy : public BuiltinStrategy {
  public:
-  StrategyNeeds needs() const override { return {false, false, true}; }
+  StrategyNeeds needs() const override;
   StrategyDecision decide(const StrategyInput& input) override;
   std::string name() const override { return "global_utility"; }
 };
 
-// The ranks MinPos uses, exposed for tests: rank[f] for every frontier f of the input, from
-// team_cost (all 0 where it is empty: see StrategyInput::rank_zero_frontier).
+// The ranks MinPos uses, exposed for tests: rank[f] for every frontier f of the input,
+// frontier_ranks if it is set, else from team_cost (all 0 where both are empty: see
+// StrategyInput::rank_zero_frontier).
 std::vector<int> MinPosRanks(const StrategyInput& input);
 // The utilities the utility strategies use (before travel cost), one per flattened frontier cell.
 std::vector<double> LocalUtilities(const StrategyInput& input, const StrategyOptions& options);
 std::vector<double> GlobalUtilities(const StrategyInput& input, const StrategyOptions& options);
+// The flattened frontier cells global_utility's choice can be among, from the own travel costs and
+// the target wave's start cells alone: a cell scores at most initial_utility - weight * travel (no
+// reduction) and at least that less the reductions at the octile distance from each target
+// cell (no travel cost is less); a cell whose most is below the greatest least is not the choice.
+std::vector<uint8_t> GlobalUtilityCandidates(const StrategyInput& input,
+                                             const StrategyOptions& options);
 
 }  // namespace coop_explore
 

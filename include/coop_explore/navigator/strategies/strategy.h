@@ -1,12 +1,12 @@
 #ifndef COOP_EXPLORE_NAVIGATOR_STRATEGIES_STRATEGY_H_
 #define COOP_EXPLORE_NAVIGATOR_STRATEGIES_STRATEGY_H_
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "coop_explore/common/costmap.h"
 #include "coop_explore/common/pose2d.h"
@@ -47,6 +47,8 @@ struct TeamMemberState {
   bool waives_right_of_way = false;  // RobotState::waives_right_of_way
 };
 
+struct StrategyInput;
+
 // What a strategy needs precomputed beyond the own wave and the frontiers (BuildStrategyInput
 // computes only what is asked for, so nearest_frontier costs one wave).
 struct StrategyNeeds {
@@ -60,8 +62,9 @@ struct StrategyNeeds {
   // owners). Off (the default, e.g. for plugins): multiwave_owner is complete.
   // With team_waves (MinPos): one wave from all team members together first looks for a
   // frontier none of them is at least as close to as this robot (rank 0, MinPos's answer when
-  // there is one: the first such in `frontiers`); the waves per member then run only if there
-  // is none (see StrategyInput::rank_zero_frontier).
+  // there is one: the first such in `frontiers`); the ranks (StrategyInput::frontier_ranks,
+  // team_cost left empty) are computed only if there is none (see
+  // StrategyInput::rank_zero_frontier).
   bool until_decided = false;
   // The own travel cost of every frontier cell. Off (nearest frontier): the own wave stops at
   // the first frontier, whose closest cell and travel_cost are exact. Every frontier is still
@@ -69,6 +72,11 @@ struct StrategyNeeds {
   // last in their frontier (by index), and frontiers beyond it come last, with travel_cost
   // kUnreached (by their smallest cell index).
   bool all_frontier_costs = true;
+  // With target_waves and until_decided: the flattened frontier cells the strategy needs target
+  // costs at (one flag per cell), asked of the input built so far (everything but target_cost,
+  // with target_start_cells); the target waves then run only until those cells are settled, as
+  // A* towards their bounding box. Unset (or until_decided off): every cell.
+  std::function<std::vector<uint8_t>(const StrategyInput&)> target_cells = nullptr;
 };
 
 // Everything a decision may read, built once per decision by BuildStrategyInput and passed
@@ -104,12 +112,28 @@ struct StrategyInput {
   // needs.team_waves with needs.until_decided: the first frontier (index into `frontiers`) that
   // no team member is at least as close to as this robot (MinPos's rule: equal cost counts for
   // the smaller robot id), and team_cost is then left empty; -1 if every frontier has a member
-  // that close or the ranks were computed at once (team_cost is then complete, as without
-  // until_decided; see StrategyWorkspace::team_was_closer_everywhere), or it was not asked for.
+  // that close or the ranks were computed at once (frontier_ranks then holds them; see
+  // StrategyWorkspace::team_was_closer_everywhere), or it was not asked for.
   int rank_zero_frontier = -1;
+  // needs.team_waves with needs.until_decided, when no frontier has rank 0: MinPos's rank of every
+  // frontier (the number of members closer to it than this robot; team_cost is left empty).
+  // A member that is closer than this robot to a cell of this robot's least-cost path to a
+  // frontier is closer to the frontier (it can go on along the path): a small wave from it finds
+  // such cells when the team stands together, and only for the other frontiers does it need a
+  // wave out to their travel costs.
+  std::vector<int> frontier_ranks;
+  // How many member waves out to the frontiers' travel costs the team costs or ranks took (for
+  // tests and benchmarks).
+  int full_team_waves = 0;
   // needs.target_waves: target_cost[i][j] = travel cost from team[i]'s target to frontier cell j
   // (all kUnreached if team[i] has no target or it is not near a passable cell).
   std::vector<std::vector<uint32_t>> target_cost;
+  // needs.target_waves: the cell team[i]'s target wave starts from (its target snapped to a
+  // passable cell; -1: no target, or no passable cell near it).
+  std::vector<int> target_start_cells;
+  // needs.target_cells (with until_decided): the cells target_cost holds (1; the others read
+  // kUnreached), as needs.target_cells returned them; empty: every cell.
+  std::vector<uint8_t> target_cost_cells;
   double resolution_m = 0.05;  // to turn costs into metres: cost / kStraightStep * resolution_m
 
   double costToMetres(uint32_t cost) const {
@@ -185,7 +209,7 @@ struct StrategyInputOptions {
 // Scratch buffers BuildStrategyInput reuses from one decision to the next (waves over a
 // 1.6M-cell map need not reallocate their arrays every time). Holds no result: any workspace, or
 // none, gives the same decisions, and the same input but for which of MinPos's two forms
-// (rank_zero_frontier or team_cost) it takes. One per exploration loop; not thread-safe.
+// (rank_zero_frontier or frontier_ranks) it takes. One per exploration loop; not thread-safe.
 struct StrategyWorkspace {
   Wavefront wavefront;
   std::vector<uint8_t> reachable;  // the cells the own wave can reach (Wavefront::markReachable)

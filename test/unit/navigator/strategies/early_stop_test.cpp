@@ -73,6 +73,22 @@ Costmap TrialCostmap(int trial, std::mt19937* rng, std::vector<int>* free_cells)
   return c;
 }
 
+// Team members 1..`size` on free_cells[1..size], each with a target on free_cells[r + 4] but
+// member 3 (none); members 2 and 4 share a target cell in every other trial (one target wave
+// for both).
+std::vector<TeamMemberState> TrialTeam(const Costmap& c, const std::vector<int>& free_cells, int trial,
+                                       int size) {
+  std::vector<TeamMemberState> team;
+  for (int r = 1; r <= size; ++r) {
+    const Eigen::Vector2d p = c.geometry.indexToWorld(free_cells[r]);
+    TeamMemberState m = Member(r, {p.x(), p.y(), 0.0});
+    m.has_target = r != 3;
+    m.target = c.geometry.indexToWorld(free_cells[r == 4 && trial % 2 == 0 ? 6 : r + 4]);
+    team.push_back(m);
+  }
+  return team;
+}
+
 // Every named strategy decides the same on both inputs; returns how many were compared.
 int ExpectSameDecisions(const StrategyInput& early, const StrategyInput& full,
                         const std::vector<std::string>& names, const std::string& what) {
@@ -95,15 +111,7 @@ TEST(EarlyStop, DecisionsAreThoseOfTheFullWaves) {
     std::vector<int> free_cells;
     const Costmap c = TrialCostmap(trial, &rng, &free_cells);
     if (free_cells.size() < 10) continue;
-    std::vector<TeamMemberState> team;
-    for (int r = 1; r <= 4; ++r) {
-      const Eigen::Vector2d p = c.geometry.indexToWorld(free_cells[r]);
-      TeamMemberState m = Member(r, {p.x(), p.y(), 0.0});
-      m.has_target = r != 3;
-      // Members 2 and 4 share a target cell in every other trial (one target wave for both).
-      m.target = c.geometry.indexToWorld(free_cells[r == 4 && trial % 2 == 0 ? 6 : r + 4]);
-      team.push_back(m);
-    }
+    const std::vector<TeamMemberState> team = TrialTeam(c, free_cells, trial, 4);
     const Eigen::Vector2d own = c.geometry.indexToWorld(free_cells[0]);
     const Pose2D pose{own.x(), own.y(), 0.0};
     const StrategyNeeds all{true, true, true};
@@ -148,7 +156,8 @@ TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
   std::mt19937 rng(22);
   const StrategyInputOptions options = testing::TestInputOptions();
   StrategyWorkspace workspace;
-  int compared = 0, owners_cut = 0, locks = 0, rank_zero = 0, ranked = 0, ranked_after_hint = 0;
+  int compared = 0, owners_cut = 0, locks = 0, rank_zero = 0, ranked = 0, ranked_after_hint = 0,
+      waves_left_out = 0;
   bool hint_before = false;
   for (int trial = 0; trial < 120; ++trial) {
     std::vector<int> free_cells;
@@ -204,19 +213,25 @@ TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
     const bool hinted = hint_before;
     hint_before = workspace.team_was_closer_everywhere;
     EXPECT_EQ(hint_before, zero == ranks.end()) << what;
-    if (early.team_cost.empty()) {
+    // The ranks come without team_cost: from member waves that stop a little beyond this robot
+    // where they find a cell of its path to a frontier that the member is closer to, and from
+    // waves out to the travel costs for the other frontiers.
+    EXPECT_TRUE(early.team_cost.empty()) << what;
+    if (early.rank_zero_frontier >= 0) {
       ASSERT_NE(zero, ranks.end()) << what;
       EXPECT_EQ(early.rank_zero_frontier, zero - ranks.begin()) << what;
+      EXPECT_TRUE(early.frontier_ranks.empty()) << what;
       EXPECT_FALSE(hinted) << what;
       ++rank_zero;
     } else {
-      EXPECT_EQ(early.rank_zero_frontier, -1) << what;
-      EXPECT_EQ(MinPosRanks(early), ranks) << what;
+      EXPECT_EQ(early.frontier_ranks, ranks) << what;
       EXPECT_TRUE(hinted || zero == ranks.end()) << what;
       ranked += zero == ranks.end();
       ranked_after_hint += hinted && zero != ranks.end();
+      waves_left_out += static_cast<int>(team.size()) - early.full_team_waves;
     }
   }
+  EXPECT_GT(waves_left_out, 0);  // the near waves alone ranked some members
   EXPECT_GT(compared, 200);
   // Both cases came up: the stop cut waves short, and locks occurred.
   EXPECT_GT(owners_cut, 0);
@@ -224,6 +239,55 @@ TEST(EarlyStop, DecisionsUntilDecidedAreThoseOfTheFullWaves) {
   EXPECT_GT(rank_zero, 0);  // MinPos skipped the ranks, needed them, and computed them at once
   EXPECT_GT(ranked, 0);     // after a lock
   EXPECT_GT(ranked_after_hint, 0);
+}
+
+// Global utility's target waves run only to the cells that can still be its choice
+// (GlobalUtilityCandidates, A* towards them): the decision is that of the full waves, with the
+// default options and with options that make the travel weigh more (more cells ruled out on
+// these small maps), the target costs at the candidates are exact, and the others read kUnreached.
+TEST(EarlyStop, GlobalUtilityNeedsTheTargetWavesOnlyAtItsCandidates) {
+  std::mt19937 rng(24);
+  const StrategyInputOptions options = testing::TestInputOptions();
+  StrategyWorkspace workspace;
+  StrategyOptions steep;  // 2 per metre of travel against targets' reductions over 0.3 m
+  steep.travel_cost_weight_per_m = 2.0;
+  steep.global_utility_scale_m = 0.3;
+  int compared = 0, ruled_out = 0, kept = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    std::vector<int> free_cells;
+    const Costmap c = TrialCostmap(trial, &rng, &free_cells);
+    if (free_cells.size() < 10) continue;
+    const std::vector<TeamMemberState> team = TrialTeam(c, free_cells, trial, 1 + trial % 4);
+    const Eigen::Vector2d own = c.geometry.indexToWorld(free_cells[0]);
+    const Pose2D pose{own.x(), own.y(), 0.0};
+    for (const StrategyOptions& o : {StrategyOptions(), steep}) {
+      const auto strategy = testing::Configured("global_utility", o);
+      StrategyNeeds full_needs = strategy->needs();
+      full_needs.until_decided = false;
+      const StrategyInput early =
+          BuildStrategyInput(c, 0, pose, team, 0.0, strategy->needs(), options, {}, &workspace);
+      const StrategyInput full = BuildStrategyInput(c, 0, pose, team, 0.0, full_needs, options);
+      if (full.frontiers.empty()) continue;
+      const std::string what = "trial " + std::to_string(trial);
+      ASSERT_TRUE(full.target_cost_cells.empty()) << what;
+      ASSERT_EQ(early.target_cost_cells.size(), static_cast<size_t>(early.frontier_cell_count))
+          << what;
+      ASSERT_EQ(early.target_cost.size(), full.target_cost.size()) << what;
+      for (size_t i = 0; i < full.target_cost.size(); ++i)
+        for (int j = 0; j < full.frontier_cell_count; ++j)
+          EXPECT_EQ(early.target_cost[i][j],
+                    early.target_cost_cells[j] ? full.target_cost[i][j] : kUnreached)
+              << what << " target " << i << " cell " << j;
+      const StrategyDecision a = strategy->decide(early), b = strategy->decide(full);
+      EXPECT_EQ(a.kind, b.kind) << what;
+      EXPECT_EQ(a.target_cell, b.target_cell) << what;
+      EXPECT_EQ(a.reason, b.reason) << what;
+      ++compared;
+      for (const uint8_t flag : early.target_cost_cells) (flag ? kept : ruled_out) += 1;
+    }
+  }
+  EXPECT_GT(compared, 150);
+  EXPECT_GT(ruled_out, kept / 10);  // the bound does rule cells out
 }
 
 // Without all_frontier_costs (nearest frontier) the own wave grows only until it holds a
