@@ -43,6 +43,20 @@ Grid<T> Shifted(const Grid<T>& grid, const GridGeometry& moved, int shift_x, int
   return next;
 }
 
+// Whether every beam from `origin` with a direction between the unit `first` and `last` (one
+// cell line's beams, in angle order) passes farther than a quarter of the cell side from the
+// centre of the cell (side `resolution_m`) at `centre`: they miss the cell's core (a beam through
+// a cell's middle half is evidence that the cell is free).
+bool BeamsMissCore(const Eigen::Vector2d& origin, const Eigen::Vector2d& first,
+                   const Eigen::Vector2d& last, const Eigen::Vector2d& centre,
+                   double resolution_m) {
+  const Eigen::Vector2d d = centre - origin;
+  const double to_first = first.x() * d.y() - first.y() * d.x();
+  const double to_last = last.x() * d.y() - last.y() * d.x();
+  if (to_first * to_last <= 0.0 && d.dot(first) > 0.0) return false;  // between them
+  return std::min(std::abs(to_first), std::abs(to_last)) > 0.25 * resolution_m;
+}
+
 }  // namespace
 
 std::vector<std::string> LocalMapOptions::Validate() const {
@@ -96,6 +110,15 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
   ++scans_;
   const auto directions = BeamDirections(scan.angle_min_rad, scan.angle_increment_rad, scan.ranges.size());
   const Eigen::Matrix2d rotation = sensor_pose.rotation();
+  // First the cell lines, each with the directions of the first and last beam it serves
+  // (consecutive beams often share one), then the freeing, which needs both.
+  struct Line {
+    cv::Point from, end;
+    bool mark;
+    Eigen::Vector2d first, last;  // the directions of its first and last beam
+  };
+  std::vector<Line> lines;
+  lines.reserve(scan.ranges.size());
   cv::Point last_from(-1, -1), last_end(-1, -1);
   bool last_mark = false;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
@@ -112,7 +135,8 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
       ++result.hits;
     }
     const double length = no_return ? scan.range_max_m : r;
-    const Eigen::Vector2d end = sensor_pose.translation() + length * (rotation * (*directions)[i]);
+    const Eigen::Vector2d direction = rotation * (*directions)[i];
+    const Eigen::Vector2d end = sensor_pose.translation() + length * direction;
     cv::Point end_cell = ToCvCell(g, end);
     const bool mark = !no_return && g.contains(end_cell.x, end_cell.y);
     // The iterator walks the line clipped to the window: clipped here, a beam whose clipped
@@ -120,15 +144,29 @@ ScanInsertResult LocalMap::Insert(const LaserScan2D& scan, const Pose2D& sensor_
     // 1 to 3 m) frees the same cells again and is skipped.
     cv::Point from = origin_cell;
     if (!cv::clipLine(image.size(), from, end_cell)) continue;
-    if (from == last_from && end_cell == last_end && mark == last_mark) continue;
+    if (from == last_from && end_cell == last_end && mark == last_mark) {
+      lines.back().last = direction;
+      continue;
+    }
     last_from = from;
     last_end = end_cell;
     last_mark = mark;
     if (mark) hit_cells_.push_back(g.index(end_cell.x, end_cell.y));
-    cv::LineIterator it(image, from, end_cell, 8);
+    lines.push_back({from, end_cell, mark, direction, direction});
+  }
+  for (const Line& line : lines) {
+    cv::LineIterator it(image, line.from, line.end, 8);
     for (int k = 0; k < it.count; ++k, ++it) {
       const cv::Point p = it.pos();
-      if (mark && p == end_cell) break;
+      if (line.mark && p == line.end) break;
+      // An obstacle cell stays where the beam is weak evidence against it, or it would be freed
+      // for good just out of the laser's view (hospital runs: a rear corner turned into a door
+      // jamb the map had seen, then freed by the last beam along the jamb's end face). The line
+      // strays up to a cell off the beams: a cell they pass off its middle they may not have
+      // crossed at all.
+      if (**it == kOccupiedCell && BeamsMissCore(sensor_pose.translation(), line.first, line.last,
+                                                 g.cellToWorld(p.x, p.y), g.resolution_m))
+        continue;
       **it = kFreeCell;
     }
   }

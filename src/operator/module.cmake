@@ -20,10 +20,11 @@ coop_add_unit_test(test_operator
 
 coop_add_bench(operator SOURCES test/bench/operator_bench.cpp LIBS coop_operator)
 
-# The operators in the simulator core (no ROS): operator_head_on.test's encounter, 30 seeded trials.
+# The operators in the simulator core (no ROS): operator_head_on.test's encounter, 30 seeded trials;
+# a robot turning on the spot beside a door jamb it drove past (issue 4), 7 placements.
 if(TARGET coop_sim)
   coop_add_unit_test(test_operator_in_simulator
-    SOURCES test/unit/operator/head_on_in_simulator_test.cpp
+    SOURCES test/unit/operator/head_on_in_simulator_test.cpp test/unit/operator/jamb_in_simulator_test.cpp
     LIBS coop_operator coop_sim)
 endif()
 

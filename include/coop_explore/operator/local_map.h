@@ -47,10 +47,12 @@ struct ScanInsertResult {
 // that enter it are unknown). Each scan first clears every cell its rays traverse, then marks the
 // cells of its returns, so the latest scan is authoritative wherever it looked (moved obstacles
 // disappear at once, its own returns always stay) and earlier observations persist where it did
-// not look (beside and behind the robot). The window origin stays on a multiple of the resolution
-// so that cells keep their place in odom when it moves. Cells where an obstacle appeared out of
-// free space (see LocalMapOptions::moving_hold_scans) are flagged moving: the operator keeps a
-// larger distance to them, since it cannot predict where they go. Not thread-safe.
+// not look (beside and behind the robot). An occupied cell that rays pass only off its middle
+// (the cell line strays from the ray) stays occupied: such a pass is weak evidence, and out of
+// the laser's view nothing would mark the cell again. The window origin stays on a multiple of
+// the resolution so that cells keep their place in odom when it moves. Cells where an obstacle
+// appeared out of free space (see LocalMapOptions::moving_hold_scans) are flagged moving: the
+// operator keeps a larger distance to them, since it cannot predict where they go. Not thread-safe.
 class LocalMap {
  public:
   enum Cell : uint8_t { kUnknownCell = 0, kFreeCell = 1, kOccupiedCell = 2 };

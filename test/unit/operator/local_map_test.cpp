@@ -63,13 +63,37 @@ TEST_F(LocalMapTest, MovedObstacleIsClearedOtherMemoryKept) {
 }
 
 TEST_F(LocalMapTest, NoReturnClearsTheRayUpToTheWindow) {
-  map_.MarkOccupied({2.0, 0.0});
+  map_.MarkOccupied({2.0, 0.06});  // the 2 deg beam passes 4 mm from its centre
   LaserScan2D scan = ScanWalls(Pose2D(), {});
   const ScanInsertResult r = map_.Insert(scan, Pose2D());
   EXPECT_EQ(r.no_returns, 181);
-  EXPECT_EQ(At(2.0, 0.0), LocalMap::kFreeCell);
+  EXPECT_EQ(At(2.0, 0.06), LocalMap::kFreeCell);
   EXPECT_EQ(At(2.9, 0.0), LocalMap::kFreeCell);
   EXPECT_TRUE(map_.OccupiedCentres().empty());
+}
+
+// An occupied cell that beams only graze stays: the cell line strays up to a cell off the beam,
+// and a beam along a cell's edge says nothing of the rest of it (a door jamb's end cell freed by
+// the last beam along the end face, just out of the laser's view: issue 4). The 0 deg beam runs
+// along the lower edge of the cell at (2.0, 0.0) and is the only one whose line crosses it; the
+// cell at (2.0, 0.06) is freed by a beam through its middle (NoReturnClearsTheRayUpToTheWindow).
+TEST_F(LocalMapTest, BeamsGrazingAnOccupiedCellLeaveIt) {
+  map_.MarkOccupied({2.0, 0.0});
+  map_.MarkOccupied({2.0, -0.05});
+  map_.Insert(ScanWalls(Pose2D(), {}), Pose2D());
+  EXPECT_EQ(At(2.0, 0.0), LocalMap::kOccupiedCell);
+  EXPECT_EQ(At(2.0, -0.05), LocalMap::kFreeCell);  // its neighbour, crossed by the -1 deg beam
+}
+
+// An occupied cell in front of a wall (a return short by the range noise) is freed by the next
+// beams through its middle, though it lies next to their returns: walls do not grow by the noise.
+// (A first version of the grazing rule above also kept occupied cells next to a scan's returns;
+// in 9 hospital runs that made exploration take 22 % longer, with 44 % more escapes.)
+TEST_F(LocalMapTest, AWallDoesNotGrowByTheRangeNoise) {
+  map_.MarkOccupied({1.97, 0.125});  // the cell in front of the wall face, at y 0.10-0.15
+  map_.Insert(ScanWalls(Pose2D(), {{{2.01, -1.0}, {2.01, 1.0}}}), Pose2D());
+  EXPECT_EQ(At(2.02, 0.125), LocalMap::kOccupiedCell);  // the wall
+  EXPECT_EQ(At(1.97, 0.125), LocalMap::kFreeCell);
 }
 
 TEST_F(LocalMapTest, InvalidBeamsAreCountedAndSkipped) {
