@@ -91,9 +91,7 @@ WavefrontSource ClaimSource(int cell, int member_id, int robot_id) {
 // robot) finds such cells for a team that stands together, as at the start; only for the frontiers
 // it settles nothing about does a member need its wave up to the frontiers' travel costs.
 // Sets in->frontier_ranks and counts the waves of the second kind in in->full_team_waves.
-void RankFrontiers(const std::vector<int>& team_cells, uint32_t bound,
-                   const std::vector<uint32_t>& cell_bounds, StrategyWorkspace* ws,
-                   StrategyInput* out) {
+void RankFrontiers(const std::vector<int>& team_cells, StrategyWorkspace* ws, StrategyInput* out) {
   const StrategyInput& in = *out;
   constexpr uint32_t kNearCap = 100 * kStraightStep;    // 5 m at 0.05 m cells
   constexpr uint32_t kNearMargin = 20 * kStraightStep;  // 1 m
@@ -124,16 +122,14 @@ void RankFrontiers(const std::vector<int>& team_cells, uint32_t bound,
       }
       if (closer[f]) continue;
       const Frontier& frontier = in.frontiers[f];
-      for (size_t k = 0; k < frontier.cells.size(); ++k) {
-        open_cells.push_back(frontier.cells[k]);
-        open_bounds.push_back(cell_bounds[static_cast<size_t>(frontier.first) + k]);
-      }
+      open_cells.insert(open_cells.end(), frontier.cells.begin(), frontier.cells.end());
+      open_bounds.insert(open_bounds.end(), frontier.cells.size(), frontier.travel_cost);
       open_bound = std::max(open_bound, frontier.travel_cost);
     }
     if (!open_cells.empty()) {
       ++out->full_team_waves;
-      Wave(&ws->wavefront, {{team_cells[i], id, 0}}, open_cells, std::min(open_bound, bound),
-           &other, false, open_bounds);
+      Wave(&ws->wavefront, {{team_cells[i], id, 0}}, open_cells, open_bound, &other, false,
+           open_bounds);
       for (size_t f = 0; f < in.frontiers.size(); ++f)
         for (size_t k = 0; k < in.frontiers[f].cells.size() && !closer[f]; ++k)
           closer[f] = CloserThanThisRobot(other.cost[static_cast<size_t>(in.frontiers[f].cells[k])],
@@ -355,7 +351,7 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       if (next < in.frontiers.size()) in.rank_zero_frontier = static_cast<int>(next);
     }
     if (needs.until_decided && in.rank_zero_frontier < 0) {
-      RankFrontiers(team_cells, bound, cell_bounds, &ws, &in);
+      RankFrontiers(team_cells, &ws, &in);
     } else {
       for (size_t i = 0; i < team.size() && in.rank_zero_frontier < 0; ++i) {
         if (team_cells[i] < 0) {

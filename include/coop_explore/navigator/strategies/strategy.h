@@ -1,12 +1,13 @@
 #ifndef COOP_EXPLORE_NAVIGATOR_STRATEGIES_STRATEGY_H_
 #define COOP_EXPLORE_NAVIGATOR_STRATEGIES_STRATEGY_H_
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "coop_explore/common/costmap.h"
 #include "coop_explore/common/pose2d.h"
