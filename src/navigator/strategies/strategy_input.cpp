@@ -378,8 +378,8 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
           member.has_target ? SnapToPassable(costmap, member.target, options.snap_radius_m) : -1);
     // The cells the strategy needs target costs at (all, unless it says fewer): each target wave
     // stops once it has settled them, heading for their bounding box.
-    std::vector<int> settle = frontier_cells;
     WavefrontOptions wave;
+    wave.settle_cells = frontier_cells;
     wave.record_parents = false;
     wave.record_order = false;
     wave.record_labels = false;
@@ -388,25 +388,24 @@ StrategyInput BuildStrategyInput(const Costmap& costmap, int robot_id, const Pos
       if (in.target_cost_cells.size() != frontier_cells.size()) in.target_cost_cells.clear();
     }
     if (!in.target_cost_cells.empty()) {
-      settle.clear();
+      wave.settle_cells.clear();
       const GridGeometry& g = costmap.geometry;
       for (size_t j = 0; j < frontier_cells.size(); ++j) {
         if (!in.target_cost_cells[j]) continue;
         const int cell = frontier_cells[j];
-        settle.push_back(cell);
+        wave.settle_cells.push_back(cell);
         const int x = g.cellX(cell), y = g.cellY(cell);
         if (wave.goal_box.empty()) wave.goal_box = {x, y, x, y};
         wave.goal_box = {std::min(wave.goal_box.min_x, x), std::min(wave.goal_box.min_y, y),
                          std::max(wave.goal_box.max_x, x), std::max(wave.goal_box.max_y, y)};
       }
     }
-    wave.settle_cells = settle;
     for (size_t i = 0; i < team.size(); ++i) {
       const int cell = in.target_start_cells[i];
       const size_t same = static_cast<size_t>(
           std::find(in.target_start_cells.begin(), in.target_start_cells.end(), cell) -
           in.target_start_cells.begin());
-      if (cell < 0 || settle.empty()) {
+      if (cell < 0 || wave.settle_cells.empty()) {
         in.target_cost.push_back(unreached);
       } else if (same < i) {  // two members share a target cell: one wave
         in.target_cost.push_back(in.target_cost[same]);
